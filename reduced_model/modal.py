@@ -1,0 +1,148 @@
+"""Natural frequencies of the periodic reduced model: frozen-azimuth modes and Floquet analysis.
+
+How we define the frequencies of a time-periodic system (Fitzgerald & Basu 2014, Section 2):
+- parked (Omega = 0) the system is time invariant: eigenvalues of the undamped state matrix;
+- rotating, the Floquet exponents lambda = ln(mu)/T of the monodromy matrix over one rotor
+  period T are exact but their imaginary parts are defined only modulo Omega. We take, for
+  every mode, the branch nearest to the azimuth-averaged frozen-time frequency of that mode
+  (eigenvalues of A(t) at fixed t, including the rotating-frame terms). Blade DOFs are in the
+  rotating frame and the tower in the fixed frame, so the blade frequencies reported are
+  rotating-frame frequencies, the tower ones fixed-frame.
+Modes are named by where their kinetic energy sits (blade in-plane / out-of-plane, tower
+side-to-side / fore-aft, dampers); the reported blade frequency is the mode with the largest
+share (for the in-plane, the collective mode, which the nacelle does not move).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .statespace import ReducedSystem
+
+__all__ = ["MODE_GROUPS", "Mode", "frozen_modes", "monodromy", "floquet_multipliers",
+           "natural_frequencies"]
+
+MODE_GROUPS = {
+    "blade_in_plane": ("q1_in", "q2_in", "q3_in"),
+    "blade_out_of_plane": ("q1_out", "q2_out", "q3_out"),
+    "tower_side_side": ("qn_in",),
+    "tower_fore_aft": ("qn_out",),
+    "dampers": ("d1", "d2", "d3", "dn_in"),
+}
+
+
+@dataclass(frozen=True)
+class Mode:
+    frequency_hz: float
+    damping_ratio: float
+    shares: dict   # kinetic-energy share per group
+
+    @property
+    def group(self) -> str:
+        return max(self.shares, key=self.shares.get)
+
+
+def _modes_of(A: np.ndarray, M: np.ndarray, names: tuple) -> list[Mode]:
+    n = M.shape[0]
+    lam, vec = np.linalg.eig(A)
+    out = []
+    for k in np.argsort(np.abs(lam)):
+        if lam[k].imag <= 0:
+            continue
+        v = vec[n:, k]  # velocity part
+        e = np.real(np.conj(v) * (M @ v))
+        e = np.abs(e)
+        tot = e.sum()
+        shares = {g: float(sum(e[names.index(d)] for d in ds if d in names) / tot)
+                  for g, ds in MODE_GROUPS.items()}
+        w = abs(lam[k])
+        out.append(Mode(float(lam[k].imag / (2 * np.pi)), float(-lam[k].real / w), shares))
+    return out
+
+
+def frozen_modes(system: ReducedSystem, t: float, damped: bool = False) -> list[Mode]:
+    """Modes of A(t) at fixed time t (gyroscopic terms kept; damping only if damped)."""
+    s = system if damped else system.gyroscopic_only()
+    M, _, _ = s.mck(t)
+    return _modes_of(s.state_matrix(t), M, s.dof_names)
+
+
+def monodromy(A_of_t, period_s: float, n_state: int, steps: int = 1000) -> np.ndarray:
+    """Phi(T) of x' = A(t) x by classical RK4 on the matrix ODE (steps per period)."""
+    h = period_s / steps
+    Phi = np.eye(n_state)
+    for k in range(steps):
+        t = k * h
+        A0, Am, A1 = A_of_t(t), A_of_t(t + h / 2), A_of_t(t + h)
+        k1 = A0 @ Phi
+        k2 = Am @ (Phi + h / 2 * k1)
+        k3 = Am @ (Phi + h / 2 * k2)
+        k4 = A1 @ (Phi + h * k3)
+        Phi = Phi + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return Phi
+
+
+def floquet_multipliers(system: ReducedSystem, damped: bool = True, steps: int = 1000,
+                        extra_stiffness: np.ndarray | None = None) -> np.ndarray:
+    s = system if damped else system.gyroscopic_only()
+    cache = {}
+
+    def A(t):
+        key = round(t, 12)
+        if key not in cache:
+            Am = s.state_matrix(t)
+            if extra_stiffness is not None:
+                M, _, _ = s.mck(t)
+                Am[s.n:, :s.n] -= np.linalg.solve(M, extra_stiffness)
+            cache[key] = Am
+        return cache[key]
+
+    return np.linalg.eigvals(monodromy(A, s.period_s, 2 * s.n, steps))
+
+
+_COUNT = {"blade_in_plane": 3, "blade_out_of_plane": 3, "tower_side_side": 1, "tower_fore_aft": 1}
+
+
+def _group_freqs(modes: list[Mode]) -> dict:
+    """Per group the frequencies of its modes (lowest first): 3 per blade group, 1 per tower."""
+    out = {}
+    for g, n in _COUNT.items():
+        mine = sorted((m for m in modes if m.group == g), key=lambda m: m.frequency_hz)
+        if len(mine) < n:   # fall back to the modes with the largest share in the group
+            mine = sorted(sorted(modes, key=lambda m: -m.shares[g])[:n], key=lambda m: m.frequency_hz)
+        out[g] = [m.frequency_hz for m in mine[:n]]
+    return out
+
+
+def natural_frequencies(system: ReducedSystem, n_azimuth: int = 24) -> dict:
+    """First blade in-plane / out-of-plane and tower frequencies [Hz] (see the module notes).
+
+    A blade frequency is the mean of the three blades' first modes in that direction; they are
+    split by gravity and by the nacelle coupling, and the split is reported in '<group>_all_hz'.
+    """
+    if system.omega == 0:
+        fr = _group_freqs(frozen_modes(system, 0.0))
+        out = {"method": "eigenvalues of the time-invariant parked system (undamped)"}
+        for g, f in fr.items():
+            out[f"{g}_hz"] = float(np.mean(f))
+            out[f"{g}_all_hz"] = f
+        return out
+    T = system.period_s
+    per_t = [_group_freqs(frozen_modes(system, k * T / n_azimuth)) for k in range(n_azimuth)]
+    mu = floquet_multipliers(system, damped=False)
+    base = np.angle(mu) / (2 * np.pi * T)  # frequencies modulo 1/T
+    out = {"method": "Floquet exponents (undamped), branch nearest the azimuth-averaged "
+                     "frozen-time frequency of each mode",
+           "frozen_hz": {}}
+    for g in _COUNT:
+        frozen = np.mean([f[g] for f in per_t], axis=0)
+        out["frozen_hz"][g] = [float(x) for x in frozen]
+        floq = []
+        for target in frozen:
+            cands = base + np.round((target - base) * T) / T
+            floq.append(float(cands[np.argmin(np.abs(cands - target))]))
+        out[f"{g}_hz"] = float(np.mean(floq))
+        out[f"{g}_all_hz"] = floq
+    out["max_floquet_multiplier"] = float(np.max(np.abs(mu)))
+    return out

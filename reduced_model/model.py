@@ -1,0 +1,105 @@
+"""The reduced model's entry point: a Case in, a SimulationResult out."""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from turbine.case import Case
+from turbine.errors import SolverError
+from turbine.result import SimulationResult
+
+from . import matrices as mx
+from .dofs import ACTUATORS, ALL_DOFS, D, DN_IN
+from .integrator import STATUS_DIVERGED, STATUS_NEWTON, STATUS_NONFINITE, newmark
+from .parameters import ModelOptions, build_parameters
+from .statespace import ReducedSystem
+
+__all__ = ["parameters_for", "system_for", "simulate", "MAX_DISPLACEMENT_M"]
+
+MAX_DISPLACEMENT_M = 200.0
+"""A displacement above this (three blade lengths) is divergence, not a response."""
+
+
+def parameters_for(case: Case) -> np.ndarray:
+    opts = ModelOptions(cable=case.cable_model, damper_gravity=case.damper_gravity,
+                        gravity=case.gravity, azimuth0_rad=case.azimuth0_rad)
+    return build_parameters(case.turbine, case.devices, case.rpm, opts)
+
+
+def system_for(case: Case) -> ReducedSystem:
+    return ReducedSystem(parameters_for(case), case.devices.has_dampers)
+
+
+def _external_forces(case: Case, t: np.ndarray) -> np.ndarray:
+    F = np.zeros((t.size, 12))
+    if case.loads is None:
+        return F
+    for name, v in case.loads.on_grid(t).items():
+        if name not in ALL_DOFS:
+            raise KeyError(f"loads name an unknown DOF {name!r}")
+        F[:, ALL_DOFS.index(name)] = v
+    return F
+
+
+def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = None,
+             raise_on_failure: bool = False) -> SimulationResult:
+    """Integrate the case (Newmark average acceleration, see integrator.py).
+
+    q0, v0: initial displacements/velocities over the active DOFs (default rest).
+    A run that diverges or produces NaN is returned with failed=True and a message naming
+    the time and the DOF (or raises SolverError if raise_on_failure).
+    """
+    sys_ = system_for(case)
+    p = sys_.p
+    t = case.time_s
+    F = _external_forces(case, t)
+    pinned = np.ones(12, dtype=bool)
+    pinned[sys_.active] = False
+    q0f = np.zeros(12)
+    v0f = np.zeros(12)
+    if q0 is not None:
+        q0f[sys_.active] = q0
+    if v0 is not None:
+        v0f[sys_.active] = v0
+    G = case.controller.gain if case.controller is not None else np.zeros((4, 24))
+    u_dof = np.array([*D, DN_IN], dtype=np.int64) if case.devices.has_dampers else np.full(4, -1, np.int64)
+    u_lim = np.full(4, np.inf)
+    if case.devices.has_dampers:
+        u_lim[:3] = [b.force_limit_n for b in case.devices.blade]
+        u_lim[3] = case.devices.nacelle.force_limit_n
+    t0 = time.perf_counter()
+    qh, vh, uh, fch, status, fail = newmark(p, pinned, case.dt_s, case.n_steps, F, q0f, v0f,
+                                            np.ascontiguousarray(G, dtype=float), u_lim, u_dof,
+                                            MAX_DISPLACEMENT_M)
+    wall = time.perf_counter() - t0
+    n_ok = t.size if status == 0 else max(fail, 0)
+    message = ""
+    if status != 0:
+        row = qh[min(fail, t.size - 1)]
+        worst = int(np.nanargmax(np.where(np.isfinite(row), np.abs(row), np.inf)))
+        what = {STATUS_NONFINITE: "NaN or Inf in the state", STATUS_DIVERGED:
+                f"|displacement| above {MAX_DISPLACEMENT_M:g} m (divergence)",
+                STATUS_NEWTON: "Newton iteration did not converge"}[status]
+        message = f"{what} at t = {t[min(fail, t.size - 1)]:.3f} s, DOF {ALL_DOFS[worst]}"
+        if raise_on_failure:
+            raise SolverError(message, float(t[min(fail, t.size - 1)]), ALL_DOFS[worst])
+    act = sys_.active
+    tension = np.zeros((3, n_ok))
+    if case.devices.has_cables:
+        tension[:] = np.array([b.cable_tension_n for b in case.devices.blade])[:, None]
+    meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), status=int(status))
+    strokes = qh[:n_ok][:, D] if case.devices.has_dampers else np.zeros((n_ok, 0))
+    if case.devices.has_dampers and n_ok:
+        lim = np.array([b.stroke_limit_m for b in case.devices.blade])
+        over = np.abs(strokes) > lim
+        meta["stroke_exceeded"] = bool(over.any())
+        meta["stroke_exceeded_first_s"] = float(t[np.argmax(over.any(axis=1))]) if over.any() else None
+    return SimulationResult(
+        model="reduced", t=t[:n_ok], q=qh[:n_ok, act].T.copy(), qd=vh[:n_ok, act].T.copy(),
+        dof_names=sys_.dof_names, u=uh[:n_ok].T.copy() if case.devices.has_dampers else np.zeros((0, n_ok)),
+        actuator_names=ACTUATORS if case.devices.has_dampers else (),
+        cable_force=fch[:n_ok].T.copy(), cable_tension=tension,
+        params=dict(device=case.devices.kind, rpm=case.rpm, cable=case.cable_model,
+                    dt_s=case.dt_s, duration_s=case.duration_s),
+        meta=meta, failed=status != 0, message=message)

@@ -1,0 +1,121 @@
+"""Blade section properties and the generalized (modal) blade quantities of the paper (Section 2).
+
+x runs from the blade root [m]; r = R_hub + x is the distance from the rotor axis.
+Mass and stiffness are interpolated linearly between the deck's stations and integrated on a
+fine grid, i.e. the continuous integral of the piecewise-linear distribution. With AdjBlMs =
+1.04536 that gives 17,609 kg (REFERENCE_VALUES.md §2), not the report's 17,740 kg, which
+belongs to FAST v7's element layout. We use the continuous 17,609 kg.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .deck import ElastoDynBlade
+from .modeshapes import ModeShape
+
+__all__ = ["BladeSections", "BladeModalProperties", "blade_sections", "blade_modal_properties",
+           "twisted_stiffness"]
+
+_N_GRID = 20001
+
+
+def twisted_stiffness(ei_edge, ei_flap, twist_rad):
+    """Paper Eq. 8: (EI_in, EI_out, EI_inout) of a section whose principal axes are twisted by beta."""
+    mean = 0.5 * (ei_edge + ei_flap)
+    half = 0.5 * (ei_edge - ei_flap)
+    c2, s2 = np.cos(2 * twist_rad), np.sin(2 * twist_rad)
+    return mean + half * c2, mean - half * c2, half * s2
+
+
+@dataclass(frozen=True)
+class BladeSections:
+    """Section properties on a fine grid along the blade."""
+    x_m: np.ndarray           # [m] from the root
+    mass_per_length: np.ndarray  # [kg/m]
+    ei_in: np.ndarray         # [N m^2] in the rotor plane (Eq. 8)
+    ei_out: np.ndarray        # [N m^2] out of the rotor plane
+    ei_inout: np.ndarray      # [N m^2] product term
+    twist_rad: np.ndarray     # [rad] structural twist
+    hub_radius_m: float
+
+    @property
+    def length_m(self) -> float:
+        return float(self.x_m[-1])
+
+    def outboard_integral(self, f) -> np.ndarray:
+        """int_x^L f(s) ds at every grid point."""
+        seg = 0.5 * (f[1:] + f[:-1]) * np.diff(self.x_m)
+        c = np.concatenate(([0.0], np.cumsum(seg)))
+        return c[-1] - c
+
+
+def blade_sections(deck: ElastoDynBlade, length_m: float, hub_radius_m: float,
+                   n_grid: int = _N_GRID) -> BladeSections:
+    x = np.linspace(0.0, length_m, n_grid)
+    xs = deck.span_fraction * length_m
+    mu = np.interp(x, xs, deck.mass_per_length)
+    ef = np.interp(x, xs, deck.flap_stiffness)
+    ee = np.interp(x, xs, deck.edge_stiffness)
+    beta = np.interp(x, xs, deck.structural_twist_rad)
+    ei_in, ei_out, ei_io = twisted_stiffness(ee, ef, beta)
+    return BladeSections(x, mu, ei_in, ei_out, ei_io, beta, hub_radius_m)
+
+
+@dataclass(frozen=True)
+class BladeModalProperties:
+    """Generalized quantities of one blade for tip-normalised shapes (paper Section 2).
+
+    Stiffness terms: ke (bending), kg = Omega^2 * kg_per_omega2 (centrifugal, Eq. 4, with the
+    distance from the rotor axis), kgr(Psi) = -g cos(Psi) * kgr_per_g (gravity, Eq. 5).
+    """
+    length_m: float
+    hub_radius_m: float
+    m0: float                  # [kg] blade mass
+    first_moment_root: float   # [kg m] int mu x dx (about the root)
+    first_moment_axis: float   # [kg m] int mu (R + x) dx (about the rotor axis)
+    m1_in: float               # [kg] int mu phi_in
+    m2_in: float               # [kg] int mu phi_in^2
+    m1_out: float
+    m2_out: float
+    ke_in: float               # [N/m] int EI_in phi_in''^2
+    ke_out: float
+    kc: float                  # [N/m] int EI_inout phi_in'' phi_out''  (Eq. 13)
+    kg_per_omega2_in: float    # [kg] int N(x)/Omega^2 phi_in'^2
+    kg_per_omega2_out: float
+    kgr_per_g_in: float        # [kg] int (int_x^L mu) phi_in'^2
+    kgr_per_g_out: float
+    phi_in: ModeShape
+    phi_out: ModeShape
+    damping_ratio_in: float
+    damping_ratio_out: float
+
+    def nonrotating_frequency_hz(self, direction: str) -> float:
+        """sqrt(ke/m2)/2pi of the lone clamped blade (no coupling, rotation or gravity)."""
+        ke, m2 = (self.ke_in, self.m2_in) if direction == "in" else (self.ke_out, self.m2_out)
+        return float(np.sqrt(ke / m2) / (2 * np.pi))
+
+
+def blade_modal_properties(sec: BladeSections, phi_in: ModeShape, phi_out: ModeShape,
+                           damping_ratio_in: float, damping_ratio_out: float) -> BladeModalProperties:
+    x, mu = sec.x_m, sec.mass_per_length
+    r = sec.hub_radius_m + x
+    integ = lambda f: float(np.trapezoid(f, x))
+    p_in, p_out = phi_in(x), phi_out(x)
+    s_in, s_out = phi_in.slope(x), phi_out.slope(x)
+    c_in, c_out = phi_in.curvature(x), phi_out.curvature(x)
+    n_hat = sec.outboard_integral(mu * r)     # N(x) / Omega^2, Eq. 4
+    s_hat = sec.outboard_integral(mu)         # G(x) = -g cos(Psi) s_hat, Eq. 5
+    return BladeModalProperties(
+        length_m=sec.length_m, hub_radius_m=sec.hub_radius_m,
+        m0=integ(mu), first_moment_root=integ(mu * x), first_moment_axis=integ(mu * r),
+        m1_in=integ(mu * p_in), m2_in=integ(mu * p_in**2),
+        m1_out=integ(mu * p_out), m2_out=integ(mu * p_out**2),
+        ke_in=integ(sec.ei_in * c_in**2), ke_out=integ(sec.ei_out * c_out**2),
+        kc=integ(sec.ei_inout * c_in * c_out),
+        kg_per_omega2_in=integ(n_hat * s_in**2), kg_per_omega2_out=integ(n_hat * s_out**2),
+        kgr_per_g_in=integ(s_hat * s_in**2), kgr_per_g_out=integ(s_hat * s_out**2),
+        phi_in=phi_in, phi_out=phi_out,
+        damping_ratio_in=damping_ratio_in, damping_ratio_out=damping_ratio_out,
+    )

@@ -1,0 +1,117 @@
+"""A case: everything a model needs for one run. Both models take a Case and return a result."""
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .constants import MAX_ROTOR_SPEED_RPM, PAPER_ROTOR_SPEED_RPM
+from .devices import DeviceSet
+from .errors import ModelInputError, check_range
+
+__all__ = ["GeneralizedLoads", "StateFeedback", "Case"]
+
+
+@dataclass(frozen=True)
+class GeneralizedLoads:
+    """External generalized forces [N] on named DOFs at the times time_s [s] (uniform step).
+
+    names use the reduced model's DOF names (q1_in ... qn_out); DOFs not named get none.
+    distributed (optional) holds the same loads as forces per unit length for a model that
+    applies them along the blade: keys 'pN', 'pT' [N/m] of shape (n_t, 3, n_station) and
+    'r_m' [m] the station positions from the blade root.
+    """
+    time_s: np.ndarray
+    values: dict
+    distributed: dict | None = None
+
+    def __post_init__(self):
+        t = np.asarray(self.time_s, dtype=float)
+        if t.ndim != 1 or t.size < 2:
+            raise ModelInputError("loads time_s must be a 1-D array of at least 2 times")
+        for k, v in self.values.items():
+            v = np.asarray(v, dtype=float)
+            if v.shape != t.shape:
+                raise ModelInputError(f"loads[{k!r}] has shape {v.shape}, expected {t.shape}")
+            if not np.all(np.isfinite(v)):
+                raise ModelInputError(f"loads[{k!r}] holds NaN or Inf")
+
+    def on_grid(self, t: np.ndarray) -> dict:
+        """Linear interpolation of every load onto the times t [s]."""
+        if t[-1] > self.time_s[-1] + 1e-9 or t[0] < self.time_s[0] - 1e-9:
+            raise ModelInputError(
+                f"loads cover {self.time_s[0]:g}..{self.time_s[-1]:g} s, the run needs {t[0]:g}..{t[-1]:g} s")
+        return {k: np.interp(t, self.time_s, v) for k, v in self.values.items()}
+
+
+@dataclass(frozen=True)
+class StateFeedback:
+    """u = -gain @ [q; q'] over the 12 reduced DOFs (Eq. 35); forces [N] on ua1, ua2, ua3, uan."""
+    gain: np.ndarray                  # (4, 24)
+    design: str = ""                  # how it was designed (for the record)
+
+    def __post_init__(self):
+        g = np.asarray(self.gain, dtype=float)
+        if g.shape != (4, 24):
+            raise ModelInputError(f"feedback gain has shape {g.shape}, expected (4, 24)")
+        if not np.all(np.isfinite(g)):
+            raise ModelInputError("feedback gain holds NaN or Inf")
+
+
+@dataclass(frozen=True)
+class Case:
+    """One run. SI units; rpm only for the rotor speed."""
+    turbine: object
+    devices: DeviceSet
+    rpm: float = PAPER_ROTOR_SPEED_RPM
+    duration_s: float = 600.0
+    dt_s: float = 0.01
+    loads: GeneralizedLoads | None = None
+    controller: StateFeedback | None = None
+    cable_model: str = "paper"
+    gravity: bool = True
+    damper_gravity: bool = True
+    azimuth0_rad: float = 0.0
+    label: str = ""
+    meta: dict = field(default_factory=dict)   # wind, seed, ... for the record
+
+    def __post_init__(self):
+        check_range("rpm", self.rpm, 0.0, MAX_ROTOR_SPEED_RPM, "rpm")
+        check_range("duration", self.duration_s, 0.0, 1e5, "s", lo_open=True)
+        check_range("dt", self.dt_s, 0.0, 0.1, "s", lo_open=True)
+        n = self.duration_s / self.dt_s
+        if abs(n - round(n)) > 1e-6 * max(1.0, n):
+            raise ModelInputError(f"duration = {self.duration_s:g} s is not a whole number of dt = {self.dt_s:g} s")
+        if self.cable_model not in ("paper", "consistent"):
+            raise ModelInputError(f"cable = {self.cable_model!r} is not one of paper, consistent")
+        if self.controller is not None and not any(getattr(b, "active", False) for b in self.devices.blade):
+            raise ModelInputError(f"device = {self.devices.kind!r} has no actuator for the controller")
+
+    @property
+    def n_steps(self) -> int:
+        return int(round(self.duration_s / self.dt_s))
+
+    @property
+    def time_s(self) -> np.ndarray:
+        return np.arange(self.n_steps + 1) * self.dt_s
+
+    def inputs_hash(self) -> str:
+        """A short hash of the inputs that define the run (for the record and for caching)."""
+        h = hashlib.sha256()
+        h.update(json.dumps(dict(turbine=str(getattr(self.turbine, "deck", None) and self.turbine.deck.path),
+                                 shapes=getattr(self.turbine, "mode_shape_source", ""),
+                                 devices=repr(self.devices), rpm=self.rpm, T=self.duration_s,
+                                 dt=self.dt_s, cable=self.cable_model, g=self.gravity,
+                                 dg=self.damper_gravity, psi0=self.azimuth0_rad,
+                                 meta={k: str(v) for k, v in self.meta.items()}),
+                            sort_keys=True).encode())
+        if self.loads is not None:
+            for k in sorted(self.loads.values):
+                h.update(k.encode())
+                h.update(np.ascontiguousarray(self.loads.values[k]).tobytes())
+        if self.controller is not None:
+            h.update(np.ascontiguousarray(self.controller.gain).tobytes())
+        return h.hexdigest()[:16]

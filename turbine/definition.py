@@ -1,0 +1,73 @@
+"""The turbine definition both models start from: decks in, typed and derived properties out."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from .blade import BladeModalProperties, BladeSections, blade_modal_properties, blade_sections
+from .constants import NREL_TOWER_FA_HZ, NREL_TOWER_SS_HZ
+from .deck import ElastoDynMain, find_elastodyn_main, read_elastodyn_main
+from .errors import DeckError
+from .modeshapes import mode_shapes
+from .tower import NacelleTower, nacelle_tower
+
+__all__ = ["Turbine", "load_turbine", "packaged_deck_dir"]
+
+
+def packaged_deck_dir() -> Path:
+    """Folder of the packaged NREL 5-MW decks (copied from shared/data/nrel5mw)."""
+    return Path(str(resources.files("turbine") / "data" / "nrel5mw"))
+
+
+@dataclass(frozen=True)
+class Turbine:
+    """An NREL-style three-bladed turbine, read from an OpenFAST ElastoDyn deck."""
+    deck: ElastoDynMain
+    sections: BladeSections
+    blade: BladeModalProperties
+    nacelle: NacelleTower
+    mode_shape_source: str
+
+    @property
+    def blade_length_m(self) -> float:
+        return self.deck.tip_radius_m - self.deck.hub_radius_m
+
+    @property
+    def hub_radius_m(self) -> float:
+        return self.deck.hub_radius_m
+
+    @property
+    def name(self) -> str:
+        return self.deck.path.stem
+
+
+def load_turbine(path=None, mode_shape_source: str = "paper",
+                 tower_ss_hz: float = NREL_TOWER_SS_HZ,
+                 tower_fa_hz: float = NREL_TOWER_FA_HZ) -> Turbine:
+    """Read a deck (an ElastoDyn main file or a folder holding one; default the packaged NREL 5 MW)."""
+    main = find_elastodyn_main(path if path is not None else packaged_deck_dir())
+    return _load(str(Path(main).resolve()), mode_shape_source, tower_ss_hz, tower_fa_hz)
+
+
+@lru_cache(maxsize=16)
+def _load(main: str, mode_shape_source: str, tower_ss_hz: float, tower_fa_hz: float) -> Turbine:
+    deck = read_elastodyn_main(main)
+    b0 = deck.blades[0]
+    for k, b in enumerate(deck.blades[1:], start=2):
+        if not (np.array_equal(b.mass_per_length, b0.mass_per_length)
+                and np.array_equal(b.edge_stiffness, b0.edge_stiffness)
+                and np.array_equal(b.flap_stiffness, b0.flap_stiffness)):
+            raise DeckError(deck.path, f"BldFile({k})",
+                            "blades differ; the reduced model needs three identical blades")
+    length = deck.tip_radius_m - deck.hub_radius_m
+    sec = blade_sections(b0, length, deck.hub_radius_m)
+    phi_in, phi_out = mode_shapes(mode_shape_source, length, b0)
+    blade = blade_modal_properties(sec, phi_in, phi_out, b0.edge_damping_ratio, b0.flap_damping_ratio)
+    tw = deck.tower
+    nac = nacelle_tower(tw, deck.tower_height_m, deck.hub_mass_kg, deck.nacelle_mass_kg, blade,
+                        tower_ss_hz, tower_fa_hz, 0.5 * (tw.fa_damping_ratio + tw.ss_damping_ratio))
+    return Turbine(deck, sec, blade, nac, mode_shape_source)
