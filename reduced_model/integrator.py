@@ -87,13 +87,21 @@ def _lu_solve(A, piv, b):
 
 @nb.njit(cache=True)
 def _system(t, p, pinned, Mf, Cf, Kf, ff):
-    """Assemble at t; DOFs not integrated become decoupled unit oscillators that stay at zero.
+    """Assemble at t; pinned DOFs (absent dampers, or a DOF held) become decoupled unit
+    oscillators that stay at zero.
 
     M, C, K must have been zeroed once: mx.fill writes the same entries at every call."""
     mx.fill(t, p, Mf, Cf, Kf)
     mx.forcing(t, p, ff)
     for i in range(_N):
         if pinned[i]:
+            for j in range(_N):
+                Mf[i, j] = 0.0
+                Mf[j, i] = 0.0
+                Cf[i, j] = 0.0
+                Cf[j, i] = 0.0
+                Kf[i, j] = 0.0
+                Kf[j, i] = 0.0
             Mf[i, i] = 1.0
             Kf[i, i] = 1.0
             ff[i] = 0.0
@@ -149,6 +157,9 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs):
     S0 = np.zeros((_N, _N))
     gdiag = np.zeros(_N)
     da = np.zeros(_N)
+    u_raw = np.zeros(4)
+    Gc = np.zeros((4, _N))
+    a_prev = np.zeros(_N)
     fc_old = np.zeros(_N)
     jc_row = np.zeros(_N, dtype=np.bool_)
     Slin = np.zeros((_N, _N))
@@ -215,9 +226,11 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs):
             if Jc0[i, j] != 0.0:
                 jc_row[i] = True
     for k in range(4):
+        for j in range(_N):
+            Gc[k, j] = cq * G[k, j] + cv * G[k, _N + j]
         if u_dof[k] >= 0:
             for j in range(_N):
-                BG[u_dof[k], j] += cq * G[k, j] + cv * G[k, _N + j]
+                BG[u_dof[k], j] += Gc[k, j]
     S[:, :] = S0
     if not _lu(S, piv):
         return qh, vh, uh, fch, STATUS_NEWTON, 0
@@ -290,7 +303,8 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs):
             gdiag[i] = 0.0 if i == _QN else Slin[i, i] + BG[i, i] - cq * Jc0[i, i] - S0[i, i]
         dense = False
         full = True
-        a1[:] = a
+        for i in range(_N):   # initial guess: linear extrapolation of the acceleration
+            a1[i] = 2.0 * a[i] - a_prev[i] if step > 1 else a[i]
         converged = False
         dn_prev = 1.0
         for it in range(40):
@@ -305,9 +319,15 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs):
                 u[k] = 0.0
                 sat[k] = False
                 if has_ctrl and u_dof[k] >= 0:
-                    s = 0.0
-                    for j in range(_N):
-                        s -= G[k, j] * q1[j] + G[k, _N + j] * v1[j]
+                    if it == 0:
+                        s = 0.0
+                        for j in range(_N):
+                            s -= G[k, j] * q1[j] + G[k, _N + j] * v1[j]
+                    else:   # u is linear in a1: update by -Gc da
+                        s = u_raw[k]
+                        for j in range(_N):
+                            s -= Gc[k, j] * da[j]
+                    u_raw[k] = s
                     if s > u_limit[k]:
                         s = u_limit[k]
                         sat[k] = True
@@ -371,7 +391,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs):
                 dn += r[i] * r[i]
                 an += a1[i] * a1[i]
             # stop when the increment, or the error it implies for a contraction rho, is small
-            tol2 = 1e-20 * (an + 1e-8)
+            tol2 = 1e-16 * (an + 1e-8)   # |error in a| <= 1e-8 |a|: far below the O(dt^2) truncation error
             if dn <= tol2:
                 converged = True
                 break
@@ -393,6 +413,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs):
         for i in range(_N):
             q[i] = qs[i] + cq * a1[i]
             v[i] = vs[i] + cv * a1[i]
+            a_prev[i] = a[i]
             a[i] = a1[i]
             if not (math.isfinite(q[i]) and math.isfinite(v[i])):
                 bad = True

@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import expm
 
 from .statespace import ReducedSystem
 
@@ -68,35 +69,33 @@ def frozen_modes(system: ReducedSystem, t: float, damped: bool = False) -> list[
     return _modes_of(s.state_matrix(t), M, s.dof_names)
 
 
-def monodromy(A_of_t, period_s: float, n_state: int, steps: int = 1000) -> np.ndarray:
-    """Phi(T) of x' = A(t) x by classical RK4 on the matrix ODE (steps per period)."""
+def monodromy(A_of_t, period_s: float, n_state: int, steps: int = 200) -> np.ndarray:
+    """Phi(T) of x' = A(t) x by the 4th-order commutator-free Magnus integrator.
+
+    Each step is exp(h(a2 A1 + a1 A2)) exp(h(a1 A1 + a2 A2)) with A at the two Gauss points,
+    a1,2 = 1/4 +- sqrt(3)/6 (Blanes & Moan 2006). The exponentials make it exact for a
+    time-invariant A and keep stiff (fast, well-damped closed-loop) modes harmless.
+    """
     h = period_s / steps
+    c1, c2 = 0.5 - np.sqrt(3) / 6, 0.5 + np.sqrt(3) / 6
+    a1, a2 = 0.25 + np.sqrt(3) / 6, 0.25 - np.sqrt(3) / 6
     Phi = np.eye(n_state)
     for k in range(steps):
-        t = k * h
-        A0, Am, A1 = A_of_t(t), A_of_t(t + h / 2), A_of_t(t + h)
-        k1 = A0 @ Phi
-        k2 = Am @ (Phi + h / 2 * k1)
-        k3 = Am @ (Phi + h / 2 * k2)
-        k4 = A1 @ (Phi + h * k3)
-        Phi = Phi + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        A1, A2 = A_of_t((k + c1) * h), A_of_t((k + c2) * h)
+        Phi = expm(h * (a2 * A1 + a1 * A2)) @ (expm(h * (a1 * A1 + a2 * A2)) @ Phi)
     return Phi
 
 
-def floquet_multipliers(system: ReducedSystem, damped: bool = True, steps: int = 1000,
+def floquet_multipliers(system: ReducedSystem, damped: bool = True, steps: int = 200,
                         extra_stiffness: np.ndarray | None = None) -> np.ndarray:
     s = system if damped else system.gyroscopic_only()
-    cache = {}
 
     def A(t):
-        key = round(t, 12)
-        if key not in cache:
-            Am = s.state_matrix(t)
-            if extra_stiffness is not None:
-                M, _, _ = s.mck(t)
-                Am[s.n:, :s.n] -= np.linalg.solve(M, extra_stiffness)
-            cache[key] = Am
-        return cache[key]
+        Am = s.state_matrix(t)
+        if extra_stiffness is not None:
+            M, _, _ = s.mck(t)
+            Am[s.n:, :s.n] -= np.linalg.solve(M, extra_stiffness)
+        return Am
 
     return np.linalg.eigvals(monodromy(A, s.period_s, 2 * s.n, steps))
 

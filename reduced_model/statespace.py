@@ -16,9 +16,12 @@ __all__ = ["ReducedSystem"]
 class ReducedSystem:
     """M(t), C(t), K(t) of one configuration (parameter vector p) on its active DOFs."""
 
-    def __init__(self, p: np.ndarray, with_dampers: bool):
+    def __init__(self, p: np.ndarray, with_dampers: bool, hold: tuple = ()):
+        """hold: names of DOFs held at zero (e.g. ('qn_in', 'qn_out') for a rigid nacelle)."""
         self.p = np.array(p, dtype=float)
-        self.active = active_dofs(with_dampers)
+        self.hold = tuple(hold)
+        self.active = np.array([i for i in active_dofs(with_dampers) if ALL_DOFS[i] not in self.hold],
+                               dtype=np.int64)
         self.dof_names = tuple(ALL_DOFS[i] for i in self.active)
         self.n = len(self.active)
         self.omega = float(p[mx.P_OMEGA])
@@ -82,7 +85,7 @@ class ReducedSystem:
         p[[mx.P_SBI, mx.P_SBO, mx.P_CNS, mx.P_CNF, mx.P_CND]] = 0.0
         for i in range(3):
             p[mx.P_BLADE0 + mx.P_BLADE_STRIDE * i + mx.B_CBD] = 0.0
-        return ReducedSystem(p, self.with_dampers)
+        return ReducedSystem(p, self.with_dampers, self.hold)
 
     def embed_gain(self, gain_active: np.ndarray) -> np.ndarray:
         """A (4, 2n) gain on the active states as the (4, 24) gain on all 12 DOFs."""
