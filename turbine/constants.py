@@ -54,6 +54,16 @@ NREL_CUT_OUT_WIND_M_S = 25.0
 NREL_CUT_IN_WIND_M_S = 3.0
 """NREL report Table 1-1."""
 
+NREL_REGION3_PITCH_DEG = (
+    (11.4, 0.00), (12.0, 3.83), (13.0, 6.60), (14.0, 8.70), (15.0, 10.45), (16.0, 12.06),
+    (17.0, 13.54), (18.0, 14.92), (19.0, 16.23), (20.0, 17.47), (21.0, 18.70), (22.0, 19.94),
+    (23.0, 21.18), (24.0, 22.35), (25.0, 23.47))
+"""NREL report Table 7-1: steady-state blade pitch (deg) vs wind speed (m/s) in region 3 at
+12.1 rpm; 0 below rated (11.4 m/s)."""
+NREL_RATED_WIND_M_S = 11.4
+NREL_HUB_HEIGHT_M = 90.0
+"""NREL report Table 1-1."""
+
 RPM_TO_RAD_S = 2.0 * math.pi / 60.0
 MAX_ROTOR_SPEED_RPM = 20.0
 """Upper bound accepted for --rpm (NREL rated is 12.1 rpm; above 20 rpm the tip exceeds 130 m/s)."""

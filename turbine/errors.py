@@ -29,7 +29,7 @@ class SolverError(RuntimeError):
 
 
 def check_range(name: str, value, lo=None, hi=None, unit: str = "", *,
-                lo_open: bool = False, hi_open: bool = False) -> float:
+                lo_open: bool = False, hi_open: bool = False, hint: str = "") -> float:
     """Return float(value) if lo <= value <= hi (or strict where *_open), else raise ModelInputError."""
     try:
         v = float(value)
@@ -45,7 +45,7 @@ def check_range(name: str, value, lo=None, hi=None, unit: str = "", *,
     if hi is not None:
         bad |= v >= hi if hi_open else v > hi
     if bad:
-        raise ModelInputError(f"{name} = {value:g}{u} is outside the allowed range {rng}{u}"
-                              if isinstance(value, (int, float)) else
-                              f"{name} = {value!r} is outside the allowed range {rng}{u}")
+        val = f"{value:g}" if isinstance(value, (int, float)) else f"{value!r}"
+        raise ModelInputError(f"{name} = {val}{u} is outside the allowed range {rng}{u}"
+                              + (f" ({hint})" if hint else ""))
     return v

@@ -124,6 +124,76 @@ def _print_matrices(out):
         print(np.array(out[k]))
 
 
+# --- bem -----------------------------------------------------------------------------------
+def _cmd_bem(args) -> tuple[int, dict]:
+    from turbine.bem import steady_rotor
+    from turbine.loads import aero_for
+    tb = _turbine(args)
+    check_range("--wind", args.wind, 0.0, None, "m/s", lo_open=True)
+    check_range("--pitch", args.pitch, -10.0, 90.0, "deg")
+    rpm = _rpm(args)
+    geo = dict(precone_deg=-tb.deck.precone_deg, tilt_deg=-tb.deck.shaft_tilt_deg) if args.deck_geometry else {}
+    r = steady_rotor(aero_for(tb), args.wind, rpm, args.pitch, correction=args.correction, **geo)
+    return EXIT_OK, {"wind_m_s": args.wind, "pitch_deg": args.pitch, "rpm": rpm,
+                     "correction": args.correction, "geometry": geo or "vertical rotor (paper)", **r}
+
+
+def _print_bem(out):
+    print(f"U = {out['wind_m_s']:g} m/s, {out['rpm']:g} rpm, pitch {out['pitch_deg']:g} deg: "
+          f"P = {out['power_W'] / 1e3:.0f} kW, T = {out['thrust_N'] / 1e3:.0f} kN, "
+          f"Cp = {out['cp']:.4f}, Ct = {out['ct']:.4f}, TSR = {out['tsr']:.2f}")
+
+
+# --- loads ---------------------------------------------------------------------------------
+def _stat(x):
+    return {"mean": float(np.mean(x)), "std": float(np.std(x)), "min": float(np.min(x)),
+            "max": float(np.max(x))}
+
+
+def _cmd_loads(args) -> tuple[int, dict]:
+    import time as _time
+    from turbine.loads import gravity_generalized, make_loads
+    from turbine.turbulence import read_bts
+    tb = _turbine(args)
+    if args.plot:
+        from validation.output import check_writable
+        check_writable(args.plot)
+    t0 = _time.perf_counter()
+    fld = read_bts(args.bts) if args.bts else None
+    wind = args.wind if fld is None or args.wind is not None else fld.mean_wind_m_s
+    if wind is None:
+        raise ModelInputError("--wind is required (or --bts FILE)")
+    L = make_loads(tb, wind, args.ti, args.seed, args.duration, args.dt, _rpm(args), args.pitch,
+                   field_=fld, n_grid=args.grid, shear_exponent=args.shear,
+                   allow_beyond_cut_out=args.allow_beyond_cut_out)
+    wall = _time.perf_counter() - t0
+    g = gravity_generalized(tb, L.t, L.rpm)
+    out = {"wind_m_s": wind, "ti": args.ti, "seed": args.seed, "duration_s": args.duration,
+           "pitch_deg": L.pitch_deg, "rpm": L.rpm, "field": L.meta["field"],
+           "in_plane_N": _stat(L.generalized["q1_in"] + g["q1_in"]),
+           "out_of_plane_N": _stat(L.generalized["q1_out"]),
+           "aero_in_plane_N": _stat(L.generalized["q1_in"]),
+           "gravity_in_plane_N": _stat(g["q1_in"]),
+           "nacelle_fore_aft_N": _stat(L.generalized["qn_out"]),
+           "nacelle_side_side_N": _stat(L.generalized["qn_in"]),
+           "hub_wind_m_s": _stat(L.hub_wind), "wall_s": wall,
+           "note": "in_plane_N is aero + gravity (Eq. 47); out_of_plane_N is aero (no gravity out of plane)"}
+    if args.plot:
+        from validation.plots import plot_loads
+        plot_loads(args.plot, L.t, L.generalized["q1_in"] + g["q1_in"], L.generalized["q1_out"],
+                   f"blade 1 generalized loads, U = {wind:g} m/s, TI = {args.ti:g}, seed {args.seed}, "
+                   f"pitch {L.pitch_deg:.2f} deg")
+        out["plot"] = str(args.plot)
+    return EXIT_OK, out
+
+
+def _print_loads(out):
+    for k in ("in_plane_N", "out_of_plane_N", "hub_wind_m_s"):
+        v = out[k]
+        print(f"{k:16s} mean {v['mean']:12.4g}  std {v['std']:12.4g}  min {v['min']:12.4g}  max {v['max']:12.4g}")
+    print(f"pitch {out['pitch_deg']:.2f} deg, {out['wall_s']:.2f} s")
+
+
 COMMANDS = {}
 
 
@@ -142,6 +212,27 @@ def _build_parser() -> argparse.ArgumentParser:
     m.add_argument("--tension", type=float, default=None, help="cable pre-tension [N] (ccatmd)")
     m.add_argument("--cable", default="paper", choices=("paper", "consistent"))
     COMMANDS["matrices"] = (_cmd_matrices, _print_matrices)
+    b = sub.add_parser("bem", help="steady BEM of the rotor")
+    _common(b)
+    b.add_argument("--wind", type=float, required=True, help="wind speed [m/s]")
+    b.add_argument("--pitch", type=float, default=0.0, help="blade pitch [deg]")
+    b.add_argument("--correction", default="spera", choices=("spera", "buhl"),
+                   help="high-thrust correction: Glauert/Spera a_c = 0.2 (Hansen, default) or Buhl (AeroDyn)")
+    b.add_argument("--deck-geometry", action="store_true",
+                   help="include the deck's precone and shaft tilt (default: vertical rotor as the paper)")
+    COMMANDS["bem"] = (_cmd_bem, _print_bem)
+    lo = sub.add_parser("loads", help="turbulent BEM loads, generalized per DOF")
+    _common(lo, duration=True, seed=True)
+    lo.add_argument("--wind", type=float, default=None, help="mean hub wind [m/s]")
+    lo.add_argument("--ti", type=float, default=0.10, help="turbulence intensity [-], 0..1")
+    lo.add_argument("--pitch", type=float, default=None,
+                    help="fixed blade pitch [deg] (default: NREL Table 7-1 steady schedule)")
+    lo.add_argument("--bts", default=None, metavar="FILE", help="TurbSim .bts full field instead of synthesis")
+    lo.add_argument("--grid", type=int, default=11, help="turbulence grid points per side")
+    lo.add_argument("--shear", type=float, default=0.2, help="power-law shear exponent")
+    lo.add_argument("--allow-beyond-cut-out", action="store_true")
+    lo.add_argument("--plot", default=None, metavar="FILE.png", help="plot blade 1 loads (paper Fig. 8)")
+    COMMANDS["loads"] = (_cmd_loads, _print_loads)
     return p
 
 

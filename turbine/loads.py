@@ -1,0 +1,134 @@
+"""Aerodynamic loads for both models: turbulent wind -> rotational sampling -> quasi-steady BEM
+-> distributed loads pN, pT (time x blade x station) -> generalized loads by virtual work.
+
+Generalized loads (paper Eq. 37-43, MODEL.md §7), with the tip-normalised mode shapes:
+  P_i,in = int pT phi_in dx,  P_i,out = int pN phi_out dx,
+  nacelle fore-aft = sum_i int pN dx,  side-to-side = sum_i int pT cos(Psi_i) dx
+(pT acts along j, whose side-to-side component is cos Psi). Gravity is not in these arrays:
+each model applies gravity itself (the reduced model Eq. 47-48, the multibody model as a body
+force). gravity_generalized() gives the reduced model's gravity loads for reporting.
+
+The loads are one-way (paper): the element's own motion does not change them, so BEM is
+solved once per station on a table of wind speeds and interpolated for the whole history.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .aero import RotorAero, load_rotor_aero
+from .bem import _span_weights, solve_bem
+from .case import GeneralizedLoads
+from .constants import (GRAVITY_M_S2, NREL_CUT_IN_WIND_M_S, NREL_CUT_OUT_WIND_M_S,
+                        NREL_HUB_HEIGHT_M, NREL_RATED_WIND_M_S, NREL_REGION3_PITCH_DEG,
+                        RPM_TO_RAD_S)
+from .errors import ModelInputError, check_range
+from .turbulence import WindField, rotational_sample, synthesize_field
+
+__all__ = ["LoadSet", "steady_pitch_deg", "make_loads", "gravity_generalized", "aero_for"]
+
+
+def steady_pitch_deg(wind_m_s: float) -> float:
+    """NREL 5 MW steady pitch: report Table 7-1 above rated (interpolated), 0 below."""
+    if wind_m_s <= NREL_RATED_WIND_M_S:
+        return 0.0
+    u, p = np.array(NREL_REGION3_PITCH_DEG).T
+    return float(np.interp(wind_m_s, u, p))
+
+
+def aero_for(turbine) -> RotorAero:
+    """The rotor aerodynamics of a turbine's deck (the AeroDyn files in its deck folder)."""
+    root = turbine.deck.path.parent
+    # the packaged layout keeps elastodyn/, aerodyn/, airfoils/ side by side
+    if not any(root.glob("*AeroDyn*")) and (root.parent / "aerodyn").is_dir():
+        root = root.parent
+    return load_rotor_aero(root, turbine.deck.hub_radius_m, turbine.deck.tip_radius_m)
+
+
+@dataclass(frozen=True)
+class LoadSet:
+    """Loads of one run on the time grid t [s]."""
+    t: np.ndarray
+    span_m: np.ndarray          # stations from the blade root
+    wind: np.ndarray            # (n_t, 3, n_s) [m/s] seen by the stations
+    pN: np.ndarray              # (n_t, 3, n_s) [N/m] out of plane (downwind)
+    pT: np.ndarray              # (n_t, 3, n_s) [N/m] in plane (direction of rotation)
+    generalized: dict           # DOF name -> (n_t,) [N]
+    hub_wind: np.ndarray        # (n_t,) [m/s]
+    rpm: float
+    pitch_deg: float
+    meta: dict = field(default_factory=dict)
+
+    def as_case_loads(self) -> GeneralizedLoads:
+        return GeneralizedLoads(self.t, dict(self.generalized),
+                                {"pN": self.pN, "pT": self.pT, "r_m": self.span_m})
+
+
+def _bem_table(aero, u_lo, u_hi, omega, pitch_rad, du=0.02):
+    ug = np.arange(max(0.05, u_lo - 2 * du), u_hi + 2 * du, du)
+    res = solve_bem(aero, np.repeat(ug[:, None], aero.span_m.size, axis=1), omega, pitch_rad)
+    return ug, res.pN, res.pT
+
+
+def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float = 600.0,
+               dt_s: float = 0.01, rpm: float = 12.1, pitch_deg: float | None = None,
+               field_: WindField | None = None, n_grid: int = 11, shear_exponent: float = 0.2,
+               allow_beyond_cut_out: bool = False, azimuth0_rad: float = 0.0) -> LoadSet:
+    """Turbulent loads on the time grid 0, dt, ..., duration (or from a given wind field)."""
+    t_wall = time.perf_counter()
+    check_range("wind", wind_m_s, 0.0, None, "m/s", lo_open=True)
+    if not allow_beyond_cut_out:
+        check_range("wind", wind_m_s, 0.0, NREL_CUT_OUT_WIND_M_S, "m/s", lo_open=True,
+                    hint="25 m/s is the NREL 5-MW cut-out; --allow-beyond-cut-out to go beyond")
+    check_range("ti", ti, 0.0, 1.0)
+    check_range("duration", duration_s, 0.0, 1e5, "s", lo_open=True)
+    check_range("dt", dt_s, 0.0, 0.1, "s", lo_open=True)
+    check_range("rpm", rpm, 0.0, 20.0, "rpm")
+    pitch = steady_pitch_deg(wind_m_s) if pitch_deg is None else check_range("pitch", pitch_deg, -10, 90, "deg")
+    aero = aero_for(turbine)
+    n = int(round(duration_s / dt_s))
+    t = np.arange(n + 1) * dt_s
+    omega = rpm * RPM_TO_RAD_S
+    if field_ is None:
+        field_ = synthesize_field(wind_m_s, ti, duration_s, seed, hub_height_m=NREL_HUB_HEIGHT_M,
+                                  rotor_radius_m=aero.tip_radius_m, n_grid=n_grid,
+                                  shear_exponent=shear_exponent)
+    t_field = time.perf_counter() - t_wall
+    wind = rotational_sample(field_, aero.r_m, t, omega, azimuth0_rad)
+    if np.min(wind) <= 0:
+        raise ModelInputError(f"turbulent wind reaches {np.min(wind):.2f} m/s <= 0 at a station: "
+                              f"ti = {ti:g} is too high for wind = {wind_m_s:g} m/s")
+    ug, pn_tab, pt_tab = _bem_table(aero, float(wind.min()), float(wind.max()), omega, np.radians(pitch))
+    ns = aero.span_m.size
+    pN = np.empty_like(wind)
+    pT = np.empty_like(wind)
+    for k in range(ns):
+        pN[..., k] = np.interp(wind[..., k], ug, pn_tab[:, k])
+        pT[..., k] = np.interp(wind[..., k], ug, pt_tab[:, k])
+    x = aero.span_m
+    b = turbine.blade
+    w_in = _span_weights(x, b.phi_in)
+    w_out = _span_weights(x, b.phi_out)
+    w_1 = _span_weights(x, np.ones_like)
+    psi = omega * t[:, None] + azimuth0_rad + 2 * np.pi * np.arange(3)[None, :] / 3
+    gen = {}
+    for i in range(3):
+        gen[f"q{i + 1}_in"] = pT[:, i] @ w_in
+        gen[f"q{i + 1}_out"] = pN[:, i] @ w_out
+    gen["qn_out"] = (pN @ w_1).sum(axis=1)
+    gen["qn_in"] = ((pT @ w_1) * np.cos(psi)).sum(axis=1)
+    hub = field_.hub_series()
+    hub_t = np.interp(t, field_.t_s, hub)
+    meta = dict(wind_m_s=wind_m_s, ti=ti, seed=seed, field=field_.source, n_grid=n_grid,
+                shear_exponent=shear_exponent, field_wall_s=t_field,
+                wall_s=time.perf_counter() - t_wall, cut_in_m_s=NREL_CUT_IN_WIND_M_S)
+    return LoadSet(t, x, wind, pN, pT, gen, hub_t, rpm, pitch, meta)
+
+
+def gravity_generalized(turbine, t: np.ndarray, rpm: float, azimuth0_rad: float = 0.0) -> dict:
+    """Gravity's generalized in-plane blade loads g sin(Psi_i) m1_in (Eq. 47); zero on the nacelle (Eq. 48)."""
+    psi = rpm * RPM_TO_RAD_S * t[:, None] + azimuth0_rad + 2 * np.pi * np.arange(3)[None, :] / 3
+    g = GRAVITY_M_S2 * np.sin(psi) * turbine.blade.m1_in
+    return {f"q{i + 1}_in": g[:, i] for i in range(3)}
