@@ -120,13 +120,14 @@ def _jacobian(Mf, Cf, Kf, Jc, G, u_dof, sat, cq, cv, S):
 
 
 @nb.njit(cache=True, fastmath=_FAST)
-def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs):
+def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u0):
     """Integrate n_steps of size dt [s] from t = 0 over the 12 DOFs.
 
     p: parameter vector; pinned: (12,) bool, DOFs held at zero (absent dampers); F_ext:
     (n_steps+1, 12) external generalized forces [N] at the step times; q0, v0: (12,) initial
     state; G: (4, 24) gain on [q; q'] (zeros = no control); u_limit: (4,) [N]; u_dof: (4,) DOF
-    of each actuator (-1 = absent); max_abs: divergence bound on |q| [m].
+    of each actuator (-1 = absent); max_abs: divergence bound on |q| [m]; u0: (4,) command
+    offset [N], u = sat(u0 - G x) (u0 = G x_ref regulates about a reference state x_ref).
     Returns (q, v (n_steps+1, 12), u (n_steps+1, 4), cable force on each damper (n_steps+1, 3)
     [N, positive = pulls the damper towards -d], status, failing step or -1).
     """
@@ -188,7 +189,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs):
     for k in range(4):
         u[k] = 0.0
         if has_ctrl and u_dof[k] >= 0:
-            s = 0.0
+            s = u0[k]
             for j in range(_N):
                 s -= G[k, j] * q[j] + G[k, _N + j] * v[j]
             u[k] = min(max(s, -u_limit[k]), u_limit[k])
@@ -320,7 +321,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs):
                 sat[k] = False
                 if has_ctrl and u_dof[k] >= 0:
                     if it == 0:
-                        s = 0.0
+                        s = u0[k]
                         for j in range(_N):
                             s -= G[k, j] * q1[j] + G[k, _N + j] * v1[j]
                     else:   # u is linear in a1: update by -Gc da

@@ -15,7 +15,7 @@ from .integrator import STATUS_DIVERGED, STATUS_NEWTON, STATUS_NONFINITE, newmar
 from .parameters import ModelOptions, build_parameters
 from .statespace import ReducedSystem
 
-__all__ = ["parameters_for", "system_for", "simulate", "MAX_DISPLACEMENT_M"]
+__all__ = ["parameters_for", "system_for", "simulate", "static_equilibrium", "MAX_DISPLACEMENT_M"]
 
 MAX_DISPLACEMENT_M = 200.0
 """A displacement above this (three blade lengths) is divergence, not a response."""
@@ -42,6 +42,41 @@ def _external_forces(case: Case, t: np.ndarray) -> np.ndarray:
     return F
 
 
+def static_equilibrium(p: np.ndarray, active: np.ndarray, t: float, F: np.ndarray,
+                       G: np.ndarray | None = None, u0: np.ndarray | None = None,
+                       u_dof: np.ndarray | None = None, with_forcing: bool = True) -> np.ndarray:
+    """q (12,) with K(t) q = f0(t) + F + f_cable(q) + B u, u = u0 - G_q q (zero velocity).
+
+    Newton's method on the cables' nonlinearity; inactive DOFs stay zero.
+    """
+    M, C, K = (np.zeros((12, 12)) for _ in range(3))
+    mx.assemble(float(t), p, M, C, K)
+    f0 = np.zeros(12)
+    if with_forcing:
+        mx.forcing(float(t), p, f0)
+    ix = np.ix_(active, active)
+    Kc = K.copy()
+    if G is not None:
+        for k in range(4):
+            if u_dof[k] >= 0:
+                Kc[u_dof[k], :] += G[k, :12]
+    q = np.zeros(12)
+    for _ in range(50):
+        fc = np.zeros(12)
+        J = np.zeros((12, 12))
+        mx.cable_forces(q, p, fc, J, True)
+        r = Kc @ q - f0 - F - fc
+        if G is not None and u0 is not None:
+            for k in range(4):
+                if u_dof[k] >= 0:
+                    r[u_dof[k]] -= u0[k]
+        dq = np.linalg.solve((Kc - J)[ix], -r[active])
+        q[active] += dq
+        if np.max(np.abs(dq)) < 1e-12 * (1.0 + np.max(np.abs(q))):
+            return q
+    raise SolverError("static equilibrium did not converge (cable nonlinearity)", float(t))
+
+
 def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = None,
              raise_on_failure: bool = False) -> SimulationResult:
     """Integrate the case (Newmark average acceleration, see integrator.py).
@@ -63,7 +98,14 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
     if v0 is not None:
         v0f[sys_.active] = v0
     G = case.controller.gain if case.controller is not None else np.zeros((4, 24))
+    u0 = case.controller.offset if case.controller is not None else np.zeros(4)
     u_dof = np.array([*D, DN_IN], dtype=np.int64) if case.devices.has_dampers else np.full(4, -1, np.int64)
+    initial = case.initial
+    if q0 is None and case.initial == "static":
+        try:
+            q0f = static_equilibrium(p, sys_.active, 0.0, F[0], G, u0, u_dof)
+        except (SolverError, np.linalg.LinAlgError):
+            initial = "rest (no static equilibrium found)"
     u_lim = np.full(4, np.inf)
     if case.devices.has_dampers:
         u_lim[:3] = [b.force_limit_n for b in case.devices.blade]
@@ -71,7 +113,7 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
     t0 = time.perf_counter()
     qh, vh, uh, fch, status, fail = newmark(p, pinned, case.dt_s, case.n_steps, F, q0f, v0f,
                                             np.ascontiguousarray(G, dtype=float), u_lim, u_dof,
-                                            MAX_DISPLACEMENT_M)
+                                            MAX_DISPLACEMENT_M, np.asarray(u0, dtype=float))
     wall = time.perf_counter() - t0
     n_ok = t.size if status == 0 else max(fail, 0)
     message = ""
@@ -88,7 +130,7 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
     tension = np.zeros((3, n_ok))
     if case.devices.has_cables:
         tension[:] = np.array([b.cable_tension_n for b in case.devices.blade])[:, None]
-    meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), status=int(status))
+    meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), status=int(status), initial=initial)
     strokes = qh[:n_ok][:, D] if case.devices.has_dampers else np.zeros((n_ok, 0))
     if case.devices.has_dampers and n_ok:
         lim = np.array([b.stroke_limit_m for b in case.devices.blade])

@@ -49,9 +49,13 @@ class GeneralizedLoads:
 
 @dataclass(frozen=True)
 class StateFeedback:
-    """u = -gain @ [q; q'] over the 12 reduced DOFs (Eq. 35); forces [N] on ua1, ua2, ua3, uan."""
+    """u = -gain @ ([q; q'] - reference) over the 12 reduced DOFs (Eq. 35); forces [N] on
+    ua1, ua2, ua3, uan. reference (24,) is the state regulated about (default zero): the
+    static deflection under the mean loads, so the actuators do not fight a static deflection
+    that an internal force cannot change."""
     gain: np.ndarray                  # (4, 24)
     design: str = ""                  # how it was designed (for the record)
+    reference: np.ndarray | None = None
 
     def __post_init__(self):
         g = np.asarray(self.gain, dtype=float)
@@ -59,6 +63,15 @@ class StateFeedback:
             raise ModelInputError(f"feedback gain has shape {g.shape}, expected (4, 24)")
         if not np.all(np.isfinite(g)):
             raise ModelInputError("feedback gain holds NaN or Inf")
+        if self.reference is not None and np.asarray(self.reference).shape != (24,):
+            raise ModelInputError("feedback reference must have shape (24,)")
+
+    @property
+    def offset(self) -> np.ndarray:
+        """u0 = gain @ reference [N]."""
+        if self.reference is None:
+            return np.zeros(4)
+        return np.asarray(self.gain) @ np.asarray(self.reference)
 
 
 @dataclass(frozen=True)
@@ -75,6 +88,7 @@ class Case:
     gravity: bool = True
     damper_gravity: bool = True
     azimuth0_rad: float = 0.0
+    initial: str = "static"          # 'static': equilibrium under the loads at t = 0; 'rest': zero
     label: str = ""
     meta: dict = field(default_factory=dict)   # wind, seed, ... for the record
 
@@ -85,6 +99,8 @@ class Case:
         n = self.duration_s / self.dt_s
         if abs(n - round(n)) > 1e-6 * max(1.0, n):
             raise ModelInputError(f"duration = {self.duration_s:g} s is not a whole number of dt = {self.dt_s:g} s")
+        if self.initial not in ("static", "rest"):
+            raise ModelInputError(f"initial = {self.initial!r} is not one of static, rest")
         if self.cable_model not in ("paper", "consistent"):
             raise ModelInputError(f"cable = {self.cable_model!r} is not one of paper, consistent")
         if self.controller is not None and not any(getattr(b, "active", False) for b in self.devices.blade):
@@ -105,7 +121,7 @@ class Case:
                                  shapes=getattr(self.turbine, "mode_shape_source", ""),
                                  devices=repr(self.devices), rpm=self.rpm, T=self.duration_s,
                                  dt=self.dt_s, cable=self.cable_model, g=self.gravity,
-                                 dg=self.damper_gravity, psi0=self.azimuth0_rad,
+                                 dg=self.damper_gravity, psi0=self.azimuth0_rad, init=self.initial,
                                  meta={k: str(v) for k, v in self.meta.items()}),
                             sort_keys=True).encode())
         if self.loads is not None:
@@ -114,4 +130,5 @@ class Case:
                 h.update(np.ascontiguousarray(self.loads.values[k]).tobytes())
         if self.controller is not None:
             h.update(np.ascontiguousarray(self.controller.gain).tobytes())
+            h.update(np.ascontiguousarray(self.controller.offset).tobytes())
         return h.hexdigest()[:16]

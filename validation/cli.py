@@ -194,6 +194,111 @@ def _print_loads(out):
     print(f"pitch {out['pitch_deg']:.2f} deg, {out['wall_s']:.2f} s")
 
 
+# --- simulate / stability ------------------------------------------------------------------
+def _run_options(args):
+    from validation.runs import RunOptions
+    tmd_w = None
+    if getattr(args, "tmd_frequency", None) is not None:
+        tmd_w = (_rpm(args) * math.pi / 30.0 if str(args.tmd_frequency).upper() == "1P"
+                 else 2 * math.pi * check_range("--tmd-frequency", float(args.tmd_frequency), 0.0, None,
+                                                "Hz", lo_open=True))
+    return RunOptions(
+        device=args.device, tension_n=args.tension, wind_m_s=getattr(args, "wind", 12.0),
+        ti=getattr(args, "ti", 0.1), seed=getattr(args, "seed", 1),
+        duration_s=getattr(args, "duration", 600.0), dt_s=getattr(args, "dt", 0.01), rpm=_rpm(args),
+        pitch_deg=getattr(args, "pitch", None), cable=args.cable, design=args.design,
+        weights=args.weights, tuning=args.tuning, rotation_corrected=args.rotation_corrected,
+        tmd_frequency_rad_s=tmd_w, mass_ratio=args.mass_ratio, location_fraction=args.location,
+        stroke_limit_m=args.stroke_limit, force_limit_n=args.force_limit,
+        allow_beyond_cut_out=getattr(args, "allow_beyond_cut_out", False),
+        bts=getattr(args, "bts", None)).validate()
+
+
+def _cmd_simulate(args) -> tuple[int, dict]:
+    from validation.runs import build_case, run_model
+    if args.rrd:
+        from validation.output import check_writable
+        check_writable(args.rrd)
+    if args.model == "multibody":
+        raise ModelInputError("--model multibody: the multibody model is not built yet (allowed now: reduced)")
+    tb = _turbine(args)
+    o = _run_options(args)
+    case, loads, info = build_case(tb, o)
+    res = run_model(args.model, case)
+    out = {"model": args.model, "device": o.device, "cable": o.cable, "tension_N": o.tension_n,
+           "wind_m_s": o.wind_m_s, "ti": o.ti, "seed": o.seed, "rpm": o.rpm, "pitch_deg": loads.pitch_deg,
+           **res.stats(), "loads_wall_s": info.get("loads_wall_s", 0.0),
+           "controller": info.get("design", ""), "stroke_limit_m": o.stroke_limit_m,
+           "stroke_exceeded": bool(res.meta.get("stroke_exceeded", False)),
+           "inputs_hash": res.meta["inputs_hash"]}
+    if "stroke_aware" in info:
+        out["stroke_aware"] = info["stroke_aware"]
+    if args.rrd:
+        from validation.recording import record_runs
+        record_runs(args.rrd, {f"{o.device}": {args.model: res}}, loads=loads)
+        out["rrd"] = str(args.rrd)
+    if res.failed:
+        print(f"ccatmd: run failed: {res.message}", file=sys.stderr)
+        return EXIT_CHECK_FAILED, out
+    return EXIT_OK, out
+
+
+def _print_simulate(out):
+    a, b = out["tip_in_plane_m"], out["tip_out_of_plane_m"]
+    print(f"{out['model']} / {out['device']}: in-plane tip p2p {a['p2p']:.3f} m, peak {a['peak']:.3f} m, "
+          f"std {a['std']:.3f} m; out-of-plane p2p {b['p2p']:.3f} m; stroke max {out['stroke_max_m']:.2f} m; "
+          f"force max {out['force_max_N']:.0f} N; {out['wall_s'] * 1e3:.0f} ms")
+
+
+def _cmd_stability(args) -> tuple[int, dict]:
+    from dataclasses import replace as _replace
+
+    from reduced_model.design import design_lqr
+    from reduced_model.stability import floquet_stability
+    from turbine.case import Case
+    from validation.runs import devices_for
+    tb = _turbine(args)
+    o = _run_options(args)
+    case = Case(tb, devices_for(tb, o), rpm=o.rpm, cable_model=o.cable)
+    if o.device in ("atmd", "ccatmd"):
+        fb, _ = design_lqr(case, o.design, reference="zero")
+        case = _replace(case, controller=fb)
+    r = floquet_stability(case, include_cable=True)
+    out = {"device": o.device, "rpm": o.rpm, "cable": o.cable if o.device == "ccatmd" else None,
+           "stable": r["stable"], "max_floquet_multiplier": r["max_floquet_multiplier"],
+           "max_floquet_exponent_real_1_s": r["max_floquet_exponent_real_1_s"],
+           "n_states": r["n_states"], "period_s": r["period_s"],
+           "closed_loop": case.controller.design if case.controller is not None else "open loop"}
+    if o.device in ("tmd", "atmd", "ccatmd"):
+        out["blade_damper_stiffness_N_m"] = case.devices.blade[0].stiffness_n_m
+        out["blade_damper_effective_stiffness_N_m"] = (case.devices.blade[0].stiffness_n_m
+                                                       - case.devices.blade[0].mass_kg * (o.rpm * math.pi / 30) ** 2)
+    return EXIT_OK, out
+
+
+def _print_stability(out):
+    print(f"{out['device']} at {out['rpm']:g} rpm ({out['closed_loop']}): "
+          f"{'stable' if out['stable'] else 'NOT stable'}, max |Floquet multiplier| = {out['max_floquet_multiplier']:.6f}")
+
+
+def _device_args(p, stability=False):
+    p.add_argument("--device", default="ccatmd", choices=("none", "tmd", "atmd", "ccatmd"))
+    p.add_argument("--tension", type=float, default=100e3, help="cable pre-tension [N] (ccatmd)")
+    p.add_argument("--cable", default="paper", choices=("paper", "consistent"),
+                   help="cable forces: the paper's Eq. 32-34 or the consistent geometric spring")
+    p.add_argument("--design", default="frozen", choices=("frozen", "averaged"), help="LQR design model")
+    p.add_argument("--weights", default="stroke-aware", choices=("stroke-aware", "paper"),
+                   help="LQR weights: the paper's Q = I (Eq. 50) or damper weights raised until strokes fit")
+    p.add_argument("--tuning", default="paper", choices=("paper", "den_hartog", "h2"), help="passive tuning")
+    p.add_argument("--rotation-corrected", action="store_true",
+                   help="add m Omega^2 to the blade damper stiffness (tuning in the rotating frame)")
+    p.add_argument("--tmd-frequency", default=None, help="blade damper tuning frequency [Hz] or 1P")
+    p.add_argument("--mass-ratio", type=float, default=0.03)
+    p.add_argument("--location", type=float, default=0.75, help="damper position x0/L")
+    p.add_argument("--stroke-limit", type=float, default=1.5, help="+- damper stroke [m]")
+    p.add_argument("--force-limit", type=float, default=float("inf"), help="actuator force limit [N]")
+
+
 COMMANDS = {}
 
 
@@ -233,6 +338,21 @@ def _build_parser() -> argparse.ArgumentParser:
     lo.add_argument("--allow-beyond-cut-out", action="store_true")
     lo.add_argument("--plot", default=None, metavar="FILE.png", help="plot blade 1 loads (paper Fig. 8)")
     COMMANDS["loads"] = (_cmd_loads, _print_loads)
+    si = sub.add_parser("simulate", help="one run of a model under turbulent loads")
+    _common(si, duration=True, seed=True)
+    si.add_argument("--model", default="reduced", choices=("reduced", "multibody"))
+    _device_args(si)
+    si.add_argument("--wind", type=float, default=12.0, help="mean hub wind [m/s]")
+    si.add_argument("--ti", type=float, default=0.10)
+    si.add_argument("--pitch", type=float, default=None, help="fixed pitch [deg] (default NREL schedule)")
+    si.add_argument("--bts", default=None, metavar="FILE")
+    si.add_argument("--allow-beyond-cut-out", action="store_true")
+    si.add_argument("--rrd", default=None, metavar="FILE.rrd", help="record the run to a Rerun file")
+    COMMANDS["simulate"] = (_cmd_simulate, _print_simulate)
+    st = sub.add_parser("stability", help="Floquet analysis of the periodic system")
+    _common(st)
+    _device_args(st, stability=True)
+    COMMANDS["stability"] = (_cmd_stability, _print_stability)
     return p
 
 

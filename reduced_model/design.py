@@ -1,0 +1,147 @@
+"""Controller design on the reduced model (paper Section 4.4): the LQR gain both models use.
+
+The plant is periodic, so the design model is a choice (MODEL.md §6):
+- 'frozen'   : A(t0), B(t0) at a given time (t0 = 0, the paper's default);
+- 'averaged' : A and B averaged over one rotor revolution.
+The cable force is not in the design model, as in the paper; it enters as a disturbance.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from turbine.case import Case, StateFeedback
+from turbine.errors import ModelInputError
+from turbine.lqr import LQRDesign, lqr_design
+
+from .model import _external_forces, static_equilibrium, system_for
+
+__all__ = ["DESIGN_MODELS", "REFERENCES", "design_lqr", "design_matrices", "mean_static_reference",
+           "stroke_aware_lqr", "h2_tuned_devices"]
+
+DESIGN_MODELS = ("frozen", "averaged")
+
+
+def design_matrices(case: Case, design: str = "frozen", t0: float = 0.0, n_avg: int = 72):
+    s = system_for(case)
+    if not case.devices.has_dampers:
+        raise ModelInputError(f"device = {case.devices.kind!r} has no actuators to design a controller for")
+    if design == "frozen":
+        return s, s.state_matrix(t0), s.input_state_matrix(t0)
+    if design == "averaged":
+        ts = np.arange(n_avg) * s.period_s / n_avg if s.omega > 0 else np.zeros(1)
+        A = np.mean([s.state_matrix(t) for t in ts], axis=0)
+        B = np.mean([s.input_state_matrix(t) for t in ts], axis=0)
+        return s, A, B
+    raise ModelInputError(f"design = {design!r} is not one of {', '.join(DESIGN_MODELS)}")
+
+
+REFERENCES = ("mean_static", "zero")
+
+
+def mean_static_reference(case: Case) -> np.ndarray:
+    """The passive structure's static deflection under the time-mean external loads (no
+    gravity, which averages out over a revolution): the operating point the controller
+    regulates about. (24,) = [q; 0]."""
+    s = system_for(case)
+    F = _external_forces(case, case.time_s).mean(axis=0) if case.loads is not None else np.zeros(12)
+    q = static_equilibrium(s.p, s.active, 0.0, F, with_forcing=False)
+    return np.concatenate([q, np.zeros(12)])
+
+
+def design_lqr(case: Case, design: str = "frozen", t0: float = 0.0, alpha: float = 1.0,
+               beta: float = 1e-10, q_weights: np.ndarray | None = None,
+               reference: str = "mean_static") -> tuple[StateFeedback, LQRDesign]:
+    """LQR on the design model: Q = alpha I(2n) (or diag(q_weights)), R = beta I(4) (Eq. 50).
+
+    reference: 'mean_static' regulates deviations from the static deflection under the mean
+    loads (an internal actuator cannot change a static deflection; fighting it only costs
+    stroke), 'zero' regulates the absolute state as written in Eq. 35.
+    """
+    if reference not in REFERENCES:
+        raise ModelInputError(f"reference = {reference!r} is not one of {', '.join(REFERENCES)}")
+    s, A, B = design_matrices(case, design, t0)
+    Q = alpha * np.eye(A.shape[0]) if q_weights is None else np.diag(q_weights)
+    try:
+        d = lqr_design(A, B, Q, beta * np.eye(B.shape[1]))
+    except (ValueError, np.linalg.LinAlgError) as e:
+        raise ModelInputError(f"LQR weights (alpha = {alpha:g}, beta = {beta:g}) give an ill-conditioned "
+                              f"Riccati equation: {e}") from None
+    ref = mean_static_reference(case) if reference == "mean_static" else None
+    return StateFeedback(s.embed_gain(d.gain), f"LQR {design}" + (f" t0={t0:g} s" if design == "frozen" else "")
+                         + f", alpha={alpha:g}, beta={beta:g}, about {reference}", ref), d
+
+
+def stroke_aware_lqr(case: Case, stroke_fraction: float = 0.9, design: str = "frozen",
+                     beta: float = 1e-10, max_iter: int = 14) -> tuple[StateFeedback, dict]:
+    """Raise the damper-displacement weights of Q (Eq. 50: Q = I) until the largest damper
+    stroke of this case's run is at stroke_fraction of its limit (log bisection on the weight).
+
+    The search runs the case itself (the loads are known in a validation harness); the result
+    records the weight and the stroke reached.
+    """
+    from dataclasses import replace
+
+    from .model import simulate
+    limit = min(b.stroke_limit_m for b in case.devices.blade)
+    target = stroke_fraction * limit
+    d_idx = [i for i, n in enumerate(system_for(case).dof_names) if n in ("d1", "d2", "d3", "dn_in")]
+
+    def run(log_w):
+        n = system_for(case).n
+        q = np.ones(2 * n)
+        q[d_idx] = 10.0**log_w
+        fb, _ = design_lqr(case, design, q_weights=q, beta=beta)
+        r = simulate(replace(case, controller=fb))
+        return fb, (np.inf if r.failed else r.stats()["stroke_max_m"])
+
+    lo, hi = 0.0, 8.0
+    fb, s = run(lo)
+    if s <= target:
+        return fb, {"weight": 1.0, "stroke_m": s, "target_m": target}
+    fb_hi, s_hi = run(hi)
+    if s_hi > target:
+        raise ModelInputError(f"stroke limit {limit:g} m cannot be met even with damper weight 1e{hi:g}")
+    best = (fb_hi, s_hi, hi)
+    for _ in range(max_iter):
+        mid = 0.5 * (lo + hi)
+        fbm, sm = run(mid)
+        if sm > target:
+            lo = mid
+        else:
+            hi = mid
+            best = (fbm, sm, mid)
+        if hi - lo < 0.02:
+            break
+    fb, s, lw = best
+    return (StateFeedback(fb.gain, fb.design + f", stroke-aware damper weight {10**lw:.3g}", fb.reference),
+            {"weight": 10**lw, "stroke_m": s, "target_m": target})
+
+
+def h2_tuned_devices(turbine, kind: str = "tmd", rpm: float = 12.1, **device_kw):
+    """Blade dampers tuned numerically for the least H2 norm of the blades' in-plane tip response
+    to white-noise in-plane tip forces, on the azimuth-averaged reduced model (gravity and
+    cables left out). Returns (DeviceSet, (frequency ratio, zeta) relative to 6.67 rad/s)."""
+    from scipy.linalg import solve_continuous_lyapunov
+    from scipy.optimize import minimize
+
+    from turbine.devices import make_devices
+
+    def devices(x):
+        return make_devices(kind, turbine, tuning_ratio=float(np.exp(x[0])),
+                            damping_ratio=float(np.exp(x[1])), rpm=rpm, **device_kw)
+
+    def h2(x):
+        c = Case(turbine, devices(x), rpm=rpm, gravity=False)
+        s, A, _ = design_matrices(c, "averaged")
+        M, _, _ = s.mck(0.0)
+        n = s.n
+        Bw = np.zeros((2 * n, 3))
+        for k, name in enumerate(("q1_in", "q2_in", "q3_in")):
+            Bw[n:, k] = np.linalg.solve(M, np.eye(n)[s.dof_names.index(name)])
+        if np.max(np.linalg.eigvals(A).real) >= 0:
+            return 1e30
+        P = solve_continuous_lyapunov(A, -Bw @ Bw.T)
+        return float(sum(P[s.dof_names.index(nm), s.dof_names.index(nm)] for nm in ("q1_in", "q2_in", "q3_in")))
+
+    r = minimize(h2, [0.0, np.log(0.1)], method="Nelder-Mead", options=dict(xatol=1e-6, fatol=1e-14))
+    return devices(r.x), (float(np.exp(r.x[0])), float(np.exp(r.x[1])))

@@ -1,0 +1,109 @@
+"""Floquet stability of the periodic open- and closed-loop reduced model, and the Coleman
+(multi-blade coordinate) transform that makes an isotropic rotor time invariant.
+
+Closed loop: x' = (A(t) - B(t) G) x, with the cables linearised about rest (their tangent
+stiffness) when include_cable. Stable when every Floquet multiplier is inside the unit circle
+(max |mu| < 1 - tol); a multiplier on the circle (a neutral mode) counts as not stable.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from turbine.case import Case
+
+from .dofs import ALL_DOFS
+from .modal import monodromy
+from .model import system_for
+from .statespace import ReducedSystem
+
+__all__ = ["floquet_stability", "coleman_matrix", "mbc_state_matrix"]
+
+STABLE_TOL = 1e-9
+
+
+def _closed_loop(case: Case, include_cable: bool):
+    s = system_for(case)
+    G = None
+    if case.controller is not None:
+        G = np.concatenate([case.controller.gain[:, s.active], case.controller.gain[:, 12 + s.active]], axis=1)
+
+    def A(t):
+        a = s.state_matrix(t, include_cable=include_cable)
+        if G is not None:
+            a = a - s.input_state_matrix(t) @ G
+        return a
+    return s, A
+
+
+def floquet_stability(case: Case, include_cable: bool = True, steps: int = 200) -> dict:
+    """Monodromy over one rotor period (parked: the eigenvalues of the constant A)."""
+    s, A = _closed_loop(case, include_cable)
+    if s.omega == 0:
+        lam = np.linalg.eigvals(A(0.0))
+        mu = np.exp(lam)          # multipliers over 1 s
+        period = 1.0
+    else:
+        mu = np.linalg.eigvals(monodromy(A, s.period_s, 2 * s.n, steps))
+        period = s.period_s
+    m = float(np.max(np.abs(mu)))
+    return {"stable": bool(m < 1.0 - STABLE_TOL), "max_floquet_multiplier": m,
+            "period_s": period, "multipliers": mu, "n_states": 2 * s.n,
+            "max_floquet_exponent_real_1_s": float(np.log(m) / period)}
+
+
+def _blade_groups(system: ReducedSystem):
+    names = system.dof_names
+    groups = []
+    for trio in (("q1_in", "q2_in", "q3_in"), ("d1", "d2", "d3"), ("q1_out", "q2_out", "q3_out")):
+        if all(n in names for n in trio):
+            groups.append([names.index(n) for n in trio])
+    return groups
+
+
+def coleman_matrix(system: ReducedSystem, t: float):
+    """T(t), dT/dt with q = T z: per blade trio q_i = z0 + zc cos(Psi_i) + zs sin(Psi_i)."""
+    n = system.n
+    T = np.eye(n)
+    Td = np.zeros((n, n))
+    om = system.omega
+    psi0 = system.p[2]
+    for g in _blade_groups(system):
+        for i, row in enumerate(g):
+            psi = om * t + psi0 + 2 * np.pi * i / 3
+            T[row, g[0]] = 1.0
+            T[row, g[1]] = np.cos(psi)
+            T[row, g[2]] = np.sin(psi)
+            Td[row, g[0]] = 0.0
+            Td[row, g[1]] = -om * np.sin(psi)
+            Td[row, g[2]] = om * np.cos(psi)
+    return T, Td
+
+
+def mbc_state_matrix(system: ReducedSystem, t: float) -> np.ndarray:
+    """The first-order system in multi-blade coordinates: z' = A_mbc z with x = blkdiag(T, T) z.
+
+    x' = A x and x = P z give z' = P^-1 (A P - P') z. For an isotropic rotor without gravity
+    A_mbc does not depend on t.
+    """
+    T, Td = coleman_matrix(system, t)
+    n = system.n
+    P = np.zeros((2 * n, 2 * n))
+    P[:n, :n] = T
+    P[n:, n:] = T
+    Pd = np.zeros((2 * n, 2 * n))
+    Pd[:n, :n] = Td
+    Pd[n:, n:] = Td
+    # q' = T z_q' + T' z_q must equal the velocity state: v = T w + T' z_q
+    P[n:, :n] = Td
+    Tdd = np.zeros((n, n))
+    for g in _blade_groups(system):
+        for i, row in enumerate(g):
+            psi = system.omega * t + system.p[2] + 2 * np.pi * i / 3
+            Tdd[row, g[1]] = -system.omega**2 * np.cos(psi)
+            Tdd[row, g[2]] = -system.omega**2 * np.sin(psi)
+    Pd[n:, :n] = Tdd
+    A = system.state_matrix(t)
+    return np.linalg.solve(P, A @ P - Pd)
+
+
+ALL = ALL_DOFS

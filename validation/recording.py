@@ -1,0 +1,65 @@
+"""Rerun recordings (rerun-sdk 0.41, file format tied to the viewer): one .rrd per command.
+
+Every run is logged on one `sim_time` timeline with send_columns (per-sample rr.log is ~50x
+slower), under runs/<label>/<model>/...; the file is written under a temporary name, its
+footer written by disconnect(), then renamed.
+"""
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import rerun as rr
+
+from .output import atomic_path
+
+__all__ = ["record_runs", "SIGNALS"]
+
+SIGNALS = {
+    "tip_in_plane_m": ("q1_in", "q2_in", "q3_in"),
+    "tip_out_of_plane_m": ("q1_out", "q2_out", "q3_out"),
+    "damper_stroke_m": ("d1", "d2", "d3", "dn_in"),
+    "nacelle_m": ("qn_in", "qn_out"),
+}
+
+
+def _log_result(rec, base: str, res) -> None:
+    idx = [rr.TimeColumn("sim_time", duration=res.t)]
+    for group, names in SIGNALS.items():
+        for n in names:
+            if n in res.dof_names:
+                rr.send_columns(f"{base}/{group}/{n}", indexes=idx,
+                                columns=rr.Scalars.columns(scalars=res.dof(n)), recording=rec)
+    for k, n in enumerate(res.actuator_names):
+        rr.send_columns(f"{base}/actuator_force_N/{n}", indexes=idx,
+                        columns=rr.Scalars.columns(scalars=res.u[k]), recording=rec)
+    if res.cable_tension.size and np.any(res.cable_tension):
+        for i in range(res.cable_tension.shape[0]):
+            rr.send_columns(f"{base}/cable_tension_N/blade{i + 1}", indexes=idx,
+                            columns=rr.Scalars.columns(scalars=res.cable_tension[i]), recording=rec)
+    rr.log(f"{base}/params", rr.TextDocument(json.dumps({**res.params, **{k: v for k, v in res.meta.items()
+                                                                          if isinstance(v, (int, float, str, bool))}},
+                                                        indent=1, default=str), media_type="text/plain"),
+           static=True, recording=rec)
+
+
+def record_runs(path, runs: dict, loads=None, markdown: str | None = None, blueprint=None,
+                application_id: str = "ccatmd") -> None:
+    """runs: {label: {model_name: SimulationResult}}; loads: optional LoadSet (generalized loads)."""
+    rec = rr.RecordingStream(application_id)
+    with atomic_path(path) as tmp:
+        rec.save(str(tmp), default_blueprint=blueprint)
+        if markdown:
+            rr.log("report", rr.TextDocument(markdown, media_type="text/markdown"), static=True, recording=rec)
+        if loads is not None:
+            idx = [rr.TimeColumn("sim_time", duration=loads.t)]
+            for name in ("q1_in", "q1_out", "qn_in", "qn_out"):
+                rr.send_columns(f"loads/generalized_N/{name}", indexes=idx,
+                                columns=rr.Scalars.columns(scalars=loads.generalized[name]), recording=rec)
+            rr.send_columns("loads/hub_wind_m_s", indexes=idx,
+                            columns=rr.Scalars.columns(scalars=loads.hub_wind), recording=rec)
+        for label, by_model in runs.items():
+            for model, res in by_model.items():
+                _log_result(rec, f"runs/{label}/{model}", res)
+        rec.flush()
+        rec.disconnect()

@@ -1,0 +1,121 @@
+"""Build a run from options: turbine -> loads -> devices -> controller -> Case, then a model.
+
+The controller is designed on the reduced model and handed, unchanged, to whichever model runs.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+from turbine.case import Case
+from turbine.constants import PAPER_DAMPER_LOCATION_FRACTION, PAPER_MASS_RATIO, RPM_TO_RAD_S
+from turbine.devices import DEVICE_KINDS, make_devices
+from turbine.errors import ModelInputError, check_range
+from turbine.loads import make_loads
+
+__all__ = ["RunOptions", "build_case", "run_model", "MODELS", "WEIGHTS", "TUNING_CHOICES"]
+
+MODELS = ("reduced", "multibody")
+WEIGHTS = ("stroke-aware", "paper")
+TUNING_CHOICES = ("paper", "den_hartog", "h2")
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    device: str = "ccatmd"
+    tension_n: float = 100e3
+    wind_m_s: float = 12.0
+    ti: float = 0.10
+    seed: int = 1
+    duration_s: float = 600.0
+    dt_s: float = 0.01
+    rpm: float = 12.1
+    pitch_deg: float | None = None
+    cable: str = "paper"
+    design: str = "frozen"
+    weights: str = "stroke-aware"
+    tuning: str = "paper"
+    rotation_corrected: bool = False
+    tmd_frequency_rad_s: float | None = None
+    mass_ratio: float = PAPER_MASS_RATIO
+    location_fraction: float = PAPER_DAMPER_LOCATION_FRACTION
+    stroke_limit_m: float = 1.5
+    force_limit_n: float = float("inf")
+    allow_beyond_cut_out: bool = False
+    bts: str | None = None
+
+    def validate(self):
+        if self.device not in DEVICE_KINDS:
+            raise ModelInputError(f"--device = {self.device!r} is not one of {', '.join(DEVICE_KINDS)}")
+        if self.weights not in WEIGHTS:
+            raise ModelInputError(f"--weights = {self.weights!r} is not one of {', '.join(WEIGHTS)}")
+        if self.tuning not in TUNING_CHOICES:
+            raise ModelInputError(f"--tuning = {self.tuning!r} is not one of {', '.join(TUNING_CHOICES)}")
+        check_range("--tension", self.tension_n, 0.0, 1e7, "N")
+        check_range("--rpm", self.rpm, 0.0, 20.0, "rpm")
+        check_range("--mass-ratio", self.mass_ratio, 0.0, 0.2, lo_open=True)
+        check_range("--stroke-limit", self.stroke_limit_m, 0.0, None, "m", lo_open=True)
+        if not self.force_limit_n > 0:
+            raise ModelInputError(f"--force-limit = {self.force_limit_n:g} N must be > 0 (inf: no limit)")
+        return self
+
+
+def devices_for(tb, o: RunOptions):
+    kw = dict(mass_ratio=o.mass_ratio, location_fraction=o.location_fraction,
+              rotation_corrected=o.rotation_corrected, rpm=o.rpm, cable_tension_n=o.tension_n or 1.0,
+              stroke_limit_m=o.stroke_limit_m, force_limit_n=o.force_limit_n)
+    if o.tmd_frequency_rad_s is not None:
+        kw["tuning_rad_s"] = o.tmd_frequency_rad_s
+    if o.device == "none":
+        return make_devices("none", tb)
+    if o.tuning == "h2":
+        from reduced_model.design import h2_tuned_devices
+        return h2_tuned_devices(tb, o.device, **{k: v for k, v in kw.items() if k != "rpm"}, rpm=o.rpm)[0]
+    if o.device == "ccatmd":
+        check_range("--tension", o.tension_n, 0.0, 1e7, "N", lo_open=True)
+    return make_devices(o.device, tb, tuning=o.tuning, **kw)
+
+
+def build_case(tb, o: RunOptions, loads=None) -> tuple[Case, object, dict]:
+    """(case with controller, LoadSet, info): info holds loads_wall_s and the design record."""
+    o.validate()
+    info = {}
+    if loads is None:
+        t0 = time.perf_counter()
+        fld = None
+        if o.bts:
+            from turbine.turbulence import read_bts
+            fld = read_bts(o.bts)
+        loads = make_loads(tb, o.wind_m_s, o.ti, o.seed, o.duration_s, o.dt_s, o.rpm, o.pitch_deg,
+                           field_=fld, allow_beyond_cut_out=o.allow_beyond_cut_out)
+        info["loads_wall_s"] = time.perf_counter() - t0
+    dev = devices_for(tb, o)
+    case = Case(tb, dev, rpm=o.rpm, duration_s=o.duration_s, dt_s=o.dt_s, loads=loads.as_case_loads(),
+                cable_model=o.cable, meta=dict(wind_m_s=o.wind_m_s, ti=o.ti, seed=o.seed,
+                                               pitch_deg=loads.pitch_deg, tension_n=o.tension_n))
+    if o.device in ("atmd", "ccatmd"):
+        from reduced_model.design import design_lqr, stroke_aware_lqr
+        t0 = time.perf_counter()
+        if o.weights == "paper":
+            fb, _ = design_lqr(case, o.design)
+        else:
+            fb, rec = stroke_aware_lqr(case, design=o.design)
+            info["stroke_aware"] = rec
+        case = replace(case, controller=fb)
+        info["design"] = fb.design
+        info["design_wall_s"] = time.perf_counter() - t0
+    return case, loads, info
+
+
+def run_model(model: str, case: Case):
+    if model == "reduced":
+        from reduced_model import simulate
+        return simulate(case)
+    if model == "multibody":
+        from multibody_model import simulate
+        return simulate(case)
+    raise ModelInputError(f"--model = {model!r} is not one of {', '.join(MODELS)}")
+
+
+def omega_rad_s(rpm: float) -> float:
+    return rpm * RPM_TO_RAD_S
