@@ -24,6 +24,15 @@ from turbine.devices import make_devices
 from turbine.lqr import lqr_design
 
 
+def make_case_real_loads(duration=600.0, dt=0.01, seed=1, cable="paper"):
+    """12 m/s, TI 10 %, pitch 0 (the paper's case), stroke-aware LQR: the run `ccatmd simulate` makes."""
+    from validation.runs import RunOptions, build_case
+    tb = load_turbine()
+    case, _, _ = build_case(tb, RunOptions(device="ccatmd", tension_n=200e3, cable=cable, seed=seed,
+                                           duration_s=duration, dt_s=dt, pitch_deg=0.0))
+    return case
+
+
 def make_case(duration=600.0, dt=0.01, seed=7):
     tb = load_turbine()
     dev = make_devices("ccatmd", tb, cable_tension_n=200e3)
@@ -96,7 +105,13 @@ def main():
           f"over {args.repeats} runs (goal <= 50 ms)")
     st = r.stats()
     print(f"  tip in-plane std {st['tip_in_plane_m']['std']:.4f} m, stroke max {st['stroke_max_m']:.3f} m, "
-          f"force max {st['force_max_N']:.0f} N")
+          f"force max {st['force_max_N']:.0f} N (synthetic loads, paper LQR weights)")
+    for cable in ("paper", "consistent"):
+        real = make_case_real_loads(cable=cable)
+        walls_r = [simulate(real).meta["wall_s"] for _ in range(args.repeats)]
+        st = simulate(real).stats()
+        print(f"600 s CCATMD, BEM turbulent loads (12 m/s, TI 10 %), stroke-aware LQR, {cable} cable: "
+              f"median {1e3 * statistics.median(walls_r):.1f} ms; stroke max {st['stroke_max_m']:.2f} m")
     if not args.no_baseline:
         tb, sol = baseline_solve_ivp(case)
         diff = np.max(np.abs(sol.y[0] - r.dof("q1_in"))) / np.max(np.abs(r.dof("q1_in")))

@@ -308,7 +308,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
             a1[i] = 2.0 * a[i] - a_prev[i] if step > 1 else a[i]
         converged = False
         dn_prev = 1.0
-        for it in range(40):
+        for it in range(80):
             for i in range(_N):
                 q1[i] = qs[i] + cq * a1[i]
                 v1[i] = vs[i] + cv * a1[i]
@@ -384,6 +384,10 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
                 x2 = (-c21 * y1 + c11 * y2) / det
                 for i in range(_N):
                     r[i] = tmp[i] - z_e[i] * x1 - z_col[i] * x2
+            if dense and it >= 10:
+                # a saturation switching back and forth at a kink: damp the semi-smooth step
+                for i in range(_N):
+                    r[i] *= 0.5
             da[:] = r
             dn = 0.0
             an = 0.0

@@ -13,7 +13,7 @@ import rerun as rr
 
 from .output import atomic_path
 
-__all__ = ["record_runs", "SIGNALS"]
+__all__ = ["record_runs", "read_scalars", "SIGNALS"]
 
 SIGNALS = {
     "tip_in_plane_m": ("q1_in", "q2_in", "q3_in"),
@@ -63,3 +63,24 @@ def record_runs(path, runs: dict, loads=None, markdown: str | None = None, bluep
                 _log_result(rec, f"runs/{label}/{model}", res)
         rec.flush()
         rec.disconnect()
+
+
+def read_scalars(path) -> dict:
+    """{entity path: (sim_time [s], values)} of every scalar series in a recording (RrdReader)."""
+    from rerun.chunk import RrdReader
+    out = {}
+    for ch in RrdReader(str(path)).stream():
+        rb = ch.to_record_batch()
+        names = rb.schema.names
+        if "Scalars:scalars" not in names or "sim_time" not in names:
+            continue
+        t = rb.column("sim_time").to_numpy()
+        v = np.array([x[0] for x in rb.column("Scalars:scalars").to_pylist()])
+        t_s = t.astype("timedelta64[ns]").astype(np.int64) / 1e9 if t.dtype.kind == "m" else t.astype(float) / 1e9
+        key = ch.entity_path
+        if key in out:
+            t0, v0 = out[key]
+            t_s, v = np.concatenate([t0, t_s]), np.concatenate([v0, v])
+        order = np.argsort(t_s, kind="stable")
+        out[key] = (t_s[order], v[order])
+    return out
