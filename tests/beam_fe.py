@@ -1,0 +1,80 @@
+"""An independent beam finite-element model of one blade (numpy), for the tests.
+
+Euler-Bernoulli bending in two planes with the twisted-section coupling (paper Eq. 8), cubic
+Hermite elements, consistent translational mass, 3-point Gauss quadrature of linearly
+interpolated section data; optional rotation (centrifugal axial force N(x), in-plane softening
+-Omega^2 mu). Clamped at the root. Not used by the package.
+"""
+import numpy as np
+from scipy.linalg import eigh
+
+
+def _hermite(xi, le):
+    """Shape functions, 1st and 2nd derivatives w.r.t. x, xi in [0, 1]."""
+    N = np.array([1 - 3 * xi**2 + 2 * xi**3, le * (xi - 2 * xi**2 + xi**3), 3 * xi**2 - 2 * xi**3, le * (-xi**2 + xi**3)])
+    dN = np.array([-6 * xi + 6 * xi**2, le * (1 - 4 * xi + 3 * xi**2), 6 * xi - 6 * xi**2, le * (-2 * xi + 3 * xi**2)]) / le
+    ddN = np.array([-6 + 12 * xi, le * (-4 + 6 * xi), 6 - 12 * xi, le * (-2 + 6 * xi)]) / le**2
+    return N, dN, ddN
+
+
+def blade_frequencies(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, n_el=120, omega=0.0, hub_radius=0.0,
+                      n_modes=6):
+    """Natural frequencies [Hz] and mode shapes of the clamped blade (rotating frame if omega)."""
+    L = x_st[-1]
+    xs = np.linspace(0, L, n_el + 1)
+    ndof = 4 * (n_el + 1)   # per node: v, v', w, w'
+    K = np.zeros((ndof, ndof))
+    M = np.zeros((ndof, ndof))
+    gp, gw = np.polynomial.legendre.leggauss(3)
+    gp = 0.5 * (gp + 1)
+    gw = 0.5 * gw
+    # centrifugal axial force N(x) = Omega^2 int_x^L mu (R + s) ds on a fine grid
+    xf = np.linspace(0, L, 20001)
+    muf = np.interp(xf, x_st, mu_st)
+    seg = 0.5 * (muf[1:] * (hub_radius + xf[1:]) + muf[:-1] * (hub_radius + xf[:-1])) * np.diff(xf)
+    Nf = omega**2 * (np.concatenate(([0.0], np.cumsum(seg)))[-1] - np.concatenate(([0.0], np.cumsum(seg))))
+    for e in range(n_el):
+        le = xs[e + 1] - xs[e]
+        idx = np.r_[4 * e:4 * e + 8]
+        v_idx = [0, 1, 4, 5]
+        w_idx = [2, 3, 6, 7]
+        Ke = np.zeros((8, 8))
+        Me = np.zeros((8, 8))
+        for g, wgt in zip(gp, gw):
+            x = xs[e] + g * le
+            mu = np.interp(x, x_st, mu_st)
+            ee = np.interp(x, x_st, ei_edge_st)
+            ef = np.interp(x, x_st, ei_flap_st)
+            b = np.interp(x, x_st, twist_st)
+            mean, half = 0.5 * (ee + ef), 0.5 * (ee - ef)
+            eiv, eiw, eivw = mean + half * np.cos(2 * b), mean - half * np.cos(2 * b), half * np.sin(2 * b)
+            N, dN, ddN = _hermite(g, le)
+            Bv = np.zeros(8)
+            Bw = np.zeros(8)
+            Bv[v_idx] = ddN
+            Bw[w_idx] = ddN
+            Ke += wgt * le * (eiv * np.outer(Bv, Bv) + eiw * np.outer(Bw, Bw) + eivw * (np.outer(Bv, Bw) + np.outer(Bw, Bv)))
+            Nv = np.zeros(8)
+            Nw = np.zeros(8)
+            Nv[v_idx] = N
+            Nw[w_idx] = N
+            Me += wgt * le * mu * (np.outer(Nv, Nv) + np.outer(Nw, Nw))
+            if omega:
+                Gv = np.zeros(8)
+                Gw = np.zeros(8)
+                Gv[v_idx] = dN
+                Gw[w_idx] = dN
+                Nx = np.interp(x, xf, Nf)
+                Ke += wgt * le * (Nx * (np.outer(Gv, Gv) + np.outer(Gw, Gw)) - omega**2 * mu * np.outer(Nv, Nv))
+        K[np.ix_(idx, idx)] += Ke
+        M[np.ix_(idx, idx)] += Me
+    free = np.arange(4, ndof)
+    w2, V = eigh(K[np.ix_(free, free)], M[np.ix_(free, free)])
+    f = np.sqrt(np.maximum(w2[:n_modes], 0)) / (2 * np.pi)
+    modes = []
+    for k in range(n_modes):
+        v = V[:, k]
+        ev = np.sum(v[0::4] ** 2)
+        ew = np.sum(v[2::4] ** 2)
+        modes.append("in" if ev > ew else "out")
+    return f, modes
