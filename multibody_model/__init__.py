@@ -1,9 +1,8 @@
-"""The Exudyn flexible multibody model of the same turbine (issue: the multibody model).
+"""The Exudyn flexible multibody model of the same turbine: geometrically exact blades on a hub
+at prescribed speed, a nacelle mass on springs, dampers on prismatic joints with actuators and
+end stops, pre-tensioned cables, gravity. Same entry point as the reduced model:
+``simulate(case) -> SimulationResult``."""
+from .assembly import DEFAULT_ELEMENTS, MultibodyOptions, build_assembly
+from .model import simulate
 
-Not built yet: this package is a placeholder so the layout is in place. It will expose the
-same entry point as the reduced model, ``simulate(case) -> SimulationResult``.
-"""
-
-
-def simulate(case):  # pragma: no cover - placeholder until the multibody issue lands
-    raise NotImplementedError("the multibody model is not built yet")
+__all__ = ["simulate", "MultibodyOptions", "build_assembly", "DEFAULT_ELEMENTS"]

@@ -17,9 +17,7 @@ def _hermite(xi, le):
     return N, dN, ddN
 
 
-def blade_frequencies(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, n_el=120, omega=0.0, hub_radius=0.0,
-                      n_modes=6):
-    """Natural frequencies [Hz] and mode shapes of the clamped blade (rotating frame if omega)."""
+def _assemble(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, n_el, omega, hub_radius):
     L = x_st[-1]
     xs = np.linspace(0, L, n_el + 1)
     ndof = 4 * (n_el + 1)   # per node: v, v', w, w'
@@ -68,6 +66,27 @@ def blade_frequencies(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, n_el=120, o
                 Ke += wgt * le * (Nx * (np.outer(Gv, Gv) + np.outer(Gw, Gw)) - omega**2 * mu * np.outer(Nv, Nv))
         K[np.ix_(idx, idx)] += Ke
         M[np.ix_(idx, idx)] += Me
+    return K, M
+
+
+def static_tip_deflection(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, load_dir="in", g=9.80665, n_el=120):
+    """(in-plane v, out-of-plane w) tip deflection [m] of the clamped blade under its own weight
+    along the in-plane (load_dir 'in') or out-of-plane ('out') axis (linear statics)."""
+    K, M = _assemble(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, n_el, 0.0, 0.0)
+    a = np.zeros(K.shape[0])
+    a[(0 if load_dir == "in" else 2)::4] = g
+    f = M @ a
+    free = np.arange(4, K.shape[0])
+    u = np.zeros(K.shape[0])
+    u[free] = np.linalg.solve(K[np.ix_(free, free)], f[free])
+    return u[-4], u[-2]
+
+
+def blade_frequencies(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, n_el=120, omega=0.0, hub_radius=0.0,
+                      n_modes=6):
+    """Natural frequencies [Hz] and mode shapes of the clamped blade (rotating frame if omega)."""
+    K, M = _assemble(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, n_el, omega, hub_radius)
+    ndof = K.shape[0]
     free = np.arange(4, ndof)
     w2, V = eigh(K[np.ix_(free, free)], M[np.ix_(free, free)])
     f = np.sqrt(np.maximum(w2[:n_modes], 0)) / (2 * np.pi)

@@ -37,6 +37,8 @@ PAPER_CABLE_TENSIONS_N = (100e3, 200e3)
 """Paper Section 6.1-6.2: cable pre-tensions studied."""
 CABLE_YIELD_STRESS_PA = 250e6
 """Paper Section 6.2: mild steel cable, yield 250 MPa (100 kN -> 22 mm, 200 kN -> 32 mm)."""
+STEEL_YOUNGS_MODULUS_PA = 210e9
+"""Young's modulus of structural steel (EN 1993-1-1, 3.2.6): the cable's axial stiffness E A / l."""
 PAPER_STROKE_AVAILABLE_M = 3.0
 """Paper Section 6.1: about 3 m of damper stroke fits inside the blade at 0.75 L."""
 

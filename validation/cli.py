@@ -47,6 +47,12 @@ def _turbine(args):
     return load_turbine(args.turbine, mode_shape_source=args.mode_shapes)
 
 
+def _mb_options(args, progress: bool = False):
+    from multibody_model import MultibodyOptions
+    return MultibodyOptions(n_elements=getattr(args, "elements", None) or MultibodyOptions.n_elements,
+                            cable=getattr(args, "mb_cable", "steel"), progress=progress)
+
+
 def _rpm(args) -> float:
     return check_range("--rpm", args.rpm, 0.0, MAX_ROTOR_SPEED_RPM, "rpm")
 
@@ -65,14 +71,14 @@ def _cmd_frequencies(args) -> tuple[int, dict]:
         "tower_side_side_hz": {"value": NREL_TOWER_SS_HZ, "source": "NREL report Table 9-1 (FAST)"},
         "tower_fore_aft_hz": {"value": NREL_TOWER_FA_HZ, "source": "NREL report Table 9-1 (FAST)"}}}
     for name in models:
-        if name == "multibody":
-            raise ModelInputError("--model multibody: the multibody model is not built yet "
-                                  "(allowed now: reduced)")
         res = {}
         for label, r in (("parked", 0.0), ("rotating", rpm)):
-            s = system_for(Case(tb, make_devices("none", tb), rpm=r))
-            f = natural_frequencies(s)
-            res[label] = {"rpm": r, **{k.replace("_hz", "_hz"): v for k, v in f.items()}}
+            if name == "multibody":
+                from multibody_model.frequencies import natural_frequencies as mb_frequencies
+                f = mb_frequencies(tb, r, _mb_options(args))
+            else:
+                f = natural_frequencies(system_for(Case(tb, make_devices("none", tb), rpm=r)))
+            res[label] = {"rpm": r, **f}
         at = res["rotating"]
         entry = {k: at[k] for k in ("blade_in_plane_hz", "blade_out_of_plane_hz",
                                     "tower_side_side_hz", "tower_fore_aft_hz")}
@@ -219,18 +225,22 @@ def _cmd_simulate(args) -> tuple[int, dict]:
     if args.rrd:
         from validation.output import check_writable
         check_writable(args.rrd)
-    if args.model == "multibody":
-        raise ModelInputError("--model multibody: the multibody model is not built yet (allowed now: reduced)")
     tb = _turbine(args)
     o = _run_options(args)
+    mb = _mb_options(args, progress=args.model == "multibody" and o.duration_s >= 30) if args.model == "multibody" else None
     case, loads, info = build_case(tb, o)
-    res = run_model(args.model, case)
+    res = run_model(args.model, case, mb)
     out = {"model": args.model, "device": o.device, "cable": o.cable, "tension_N": o.tension_n,
            "wind_m_s": o.wind_m_s, "ti": o.ti, "seed": o.seed, "rpm": o.rpm, "pitch_deg": loads.pitch_deg,
            **res.stats(), "loads_wall_s": info.get("loads_wall_s", 0.0),
            "controller": info.get("design", ""), "stroke_limit_m": o.stroke_limit_m,
            "stroke_exceeded": bool(res.meta.get("stroke_exceeded", False)),
            "inputs_hash": res.meta["inputs_hash"]}
+    if args.model == "multibody":
+        out.update(n_elements=res.meta["n_elements"], multibody_cable=mb.cable, solver=res.meta.get("solver"),
+                   stop_hits=res.meta.get("stop_hits"), initial_tension_N=res.meta.get("initial_tension_N"))
+    if res.failed:
+        out["failed_at_s"] = float(res.t[-1]) if res.t.size else 0.0
     if "stroke_aware" in info:
         out["stroke_aware"] = info["stroke_aware"]
     if args.rrd:
@@ -281,6 +291,13 @@ def _print_stability(out):
           f"{'stable' if out['stable'] else 'NOT stable'}, max |Floquet multiplier| = {out['max_floquet_multiplier']:.6f}")
 
 
+def _mb_args(p):
+    p.add_argument("--elements", type=int, default=None,
+                   help="multibody: beam elements per blade (default 24: the frequency-converged count)")
+    p.add_argument("--mb-cable", default="steel", choices=("steel", "constant_tension"),
+                   help="multibody cable: elastic steel (default) or an ideal constant-tension tensioner")
+
+
 def _device_args(p, stability=False):
     p.add_argument("--device", default="ccatmd", choices=("none", "tmd", "atmd", "ccatmd"))
     p.add_argument("--tension", type=float, default=100e3, help="cable pre-tension [N] (ccatmd)")
@@ -309,6 +326,7 @@ def _build_parser() -> argparse.ArgumentParser:
     f = sub.add_parser("frequencies", help="first blade and tower frequencies of each model")
     _common(f)
     f.add_argument("--model", default="reduced", choices=("reduced", "multibody", "all"))
+    _mb_args(f)
     COMMANDS["frequencies"] = (_cmd_frequencies, _print_frequencies)
     m = sub.add_parser("matrices", help="the reduced model's M, C, K at a time")
     _common(m)
@@ -342,6 +360,7 @@ def _build_parser() -> argparse.ArgumentParser:
     _common(si, duration=True, seed=True)
     si.add_argument("--model", default="reduced", choices=("reduced", "multibody"))
     _device_args(si)
+    _mb_args(si)
     si.add_argument("--wind", type=float, default=12.0, help="mean hub wind [m/s]")
     si.add_argument("--ti", type=float, default=0.10)
     si.add_argument("--pitch", type=float, default=None, help="fixed pitch [deg] (default NREL schedule)")

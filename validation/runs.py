@@ -107,13 +107,13 @@ def build_case(tb, o: RunOptions, loads=None) -> tuple[Case, object, dict]:
     return case, loads, info
 
 
-def run_model(model: str, case: Case):
+def run_model(model: str, case: Case, multibody_options=None):
     if model == "reduced":
         from reduced_model import simulate
         return simulate(case)
     if model == "multibody":
         from multibody_model import simulate
-        return simulate(case)
+        return simulate(case, multibody_options)
     raise ModelInputError(f"--model = {model!r} is not one of {', '.join(MODELS)}")
 
 

@@ -1,0 +1,307 @@
+"""The Exudyn system: three geometrically exact blades on a hub that spins at a prescribed
+speed, a nacelle mass on springs, damper masses on prismatic joints, cables to the blade tips.
+
+Frames as in the reduced model (MODEL.md §1): X downwind, Y side-to-side, Z up. Blade i points
+along e_i = (0, sin psi_i, cos psi_i) and moves in-plane along e_j = (0, cos psi_i, -sin psi_i),
+psi_i = psi + 2 pi i / 3. The hub is a rigid body (Tait-Bryan node) whose rotation about X is
+-psi: the rotor turns from +Z towards +Y, as in the reduced model. Gravity is -Z.
+
+Built once per case in the reference (parked, undeformed) configuration at azimuth psi_start.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import exudyn as exu
+import exudyn.itemInterface as ei
+from exudyn.rigidBodyUtilities import RotationMatrix2RotationVector, RotationMatrixX
+
+from turbine.constants import GRAVITY_M_S2, STEEL_YOUNGS_MODULUS_PA
+from turbine.devices import DeviceSet
+from turbine.errors import ModelInputError
+
+from .sections import BladeBeamSections, blade_beam_sections
+
+__all__ = ["MultibodyOptions", "Assembly", "build_assembly", "DEFAULT_ELEMENTS"]
+
+DEFAULT_ELEMENTS = 24
+"""Beam elements per blade (lumped mass): the parked flap / edge frequencies are within 0.5 % of
+their 80-element values (tests/test_multibody.py, benchmarks/README.md); x0 = 0.75 L is a node."""
+
+CABLE_KINDS = ("steel", "constant_tension")
+
+
+@dataclass(frozen=True)
+class MultibodyOptions:
+    """Modelling choices of the multibody model.
+
+    cable: 'steel' (an elastic steel cable, area from the tension at 250 MPa, E = 210 GPa, its
+    reference length calibrated so the tension is T_cab at the initial state) or
+    'constant_tension' (an ideal tensioner: the tension stays T_cab, only its direction follows
+    the geometry; isolates the cable geometry from the cable's elasticity).
+    """
+    n_elements: int = DEFAULT_ELEMENTS
+    cable: str = "steel"
+    lumped_mass: bool = True
+    stop_stiffness_n_m: float = 5e7       # end stops [N/m] beyond the stroke limit
+    stop_damping_n_s_m: float = 2e5
+    spin_up_s: float = 10.0               # smooth ramp of the rotor speed before t = 0
+    settle_s: float = 10.0                # at speed, loads held at their t = 0 values
+    spectral_radius: float = 0.8          # generalized-alpha rho_inf
+    newton_rel_tol: float = 1e-4        # tip motions within 4e-6 m of a 1e-9 / 1e-5 run (benchmarks)
+    newton_abs_tol: float = 1e-1
+    threads: int = 1
+    progress: bool = False
+
+    def __post_init__(self):
+        if self.n_elements < 4 or self.n_elements > 400:
+            raise ModelInputError(f"n_elements = {self.n_elements} is outside 4..400")
+        if self.cable not in CABLE_KINDS:
+            raise ModelInputError(f"cable = {self.cable!r} is not one of {', '.join(CABLE_KINDS)}")
+        if not 0.0 <= self.spectral_radius <= 1.0:
+            raise ModelInputError(f"spectral_radius = {self.spectral_radius:g} is outside 0..1")
+
+
+def _unit_vectors(psi: float):
+    e_i = np.array([0.0, math.sin(psi), math.cos(psi)])
+    e_j = np.array([0.0, math.cos(psi), -math.sin(psi)])
+    return e_i, e_j
+
+
+@dataclass
+class Assembly:
+    """The built system and the indices needed to drive and read it."""
+    mbs: object
+    sc: object
+    sections: BladeBeamSections
+    psi_start: float
+    hub_node: int
+    hub_coord: np.ndarray                 # ODE2 indices of the hub's 6 coordinates
+    blade_nodes: list                     # per blade: node numbers root..tip
+    blade_coord: np.ndarray               # (3, n_nodes, 3) ODE2 indices of nodal displacements
+    blade_ref: np.ndarray                 # (3, n_nodes, 3) reference positions [m]
+    damper_node_index: int                # index along the blade of the node at x0
+    damper_nodes: list = field(default_factory=list)
+    damper_coord: np.ndarray | None = None    # (3, 3) ODE2 indices of damper displacements
+    damper_ref: np.ndarray | None = None      # (3, 3)
+    damper_springs: list = field(default_factory=list)   # RigidBodySpringDamper object numbers
+    nacelle_damper_coord: int = -1            # ODE2 index of the nacelle damper's Y
+    nacelle_damper_spring: int = -1
+    cables: list = field(default_factory=list)
+    cable_stiffness_n_m: np.ndarray | None = None
+    hub_drive: int = -1                       # the constraint prescribing the hub rotation
+    preroll_dashpots: list = field(default_factory=list)   # tip dashpots used before t = 0
+    preroll_damping: float = 0.0              # their damping [N s/m]
+    preroll_hub_dashpots: list = field(default_factory=list)
+    preroll_hub_damping: list = field(default_factory=list)
+    load_object: int = -1                     # ObjectGenericODE2 carrying the nodal loads
+    load_coord: np.ndarray | None = None      # (3, n_nodes, 3) positions in its force vector
+    n_load: int = 0
+    load_weights: np.ndarray | None = None    # (n_nodes, n_station) [m]
+    gravity_vector: np.ndarray | None = None  # constant part of the force vector [N]
+    damper_k: np.ndarray | None = None        # (4,) passive stiffness, blades then nacelle
+    damper_c: np.ndarray | None = None
+
+
+def load_weights(x_nodes: np.ndarray, x_stations: np.ndarray) -> np.ndarray:
+    """W (n_nodes, n_stations): nodal force F_k = sum_s W[k, s] p_s for a distributed load p [N/m]
+    linear between the stations (constant beyond them) and hat functions on the nodes,
+    W[k, s] = int N_k(x) L_s(x) dx (the consistent nodal load)."""
+    xf = np.union1d(np.linspace(x_nodes[0], x_nodes[-1], 50 * x_nodes.size), np.union1d(x_nodes, x_stations))
+    xf = xf[(xf >= x_nodes[0]) & (xf <= x_nodes[-1])]
+    eye_n = np.eye(x_nodes.size)
+    eye_s = np.eye(x_stations.size)
+    N = np.array([np.interp(xf, x_nodes, eye_n[k]) for k in range(x_nodes.size)])
+    Ls = np.array([np.interp(xf, x_stations, eye_s[s]) for s in range(x_stations.size)])
+    w = np.concatenate(([0.0], np.diff(xf))) * 0.5
+    w[:-1] += np.diff(xf) * 0.5   # trapezoid weights
+    return (N * w) @ Ls.T
+
+
+def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: MultibodyOptions,
+                   omega0_rad_s: float = 0.0, gravity: bool = True, damper_gravity: bool = True,
+                   station_r_m: np.ndarray | None = None) -> Assembly:
+    """The system in its reference configuration at azimuth psi_start, rotor speed omega0."""
+    exu.special.beams.geometricallyExactLumpedMass = bool(options.lumped_mass)
+    b = turbine.blade
+    L = turbine.blade_length_m
+    r_hub = turbine.hub_radius_m
+    edge_hz = math.sqrt(b.ke_in / b.m2_in) / (2 * math.pi)
+    flap_hz = math.sqrt(b.ke_out / b.m2_out) / (2 * math.pi)
+    x0s = [d.location_m for d in devices.blade] if devices.has_dampers else []
+    if len(set(x0s)) > 1:
+        raise ModelInputError("the multibody model needs the three blade dampers at the same location_m")
+    sec = blade_beam_sections(turbine, options.n_elements, flap_hz, edge_hz, extra_nodes_m=x0s)
+    nac = turbine.nacelle
+    g = GRAVITY_M_S2 if gravity else 0.0
+
+    sc = exu.SystemContainer()
+    mbs = sc.AddSystem()
+    ground = mbs.AddObject(ei.ObjectGround())
+    ngnd = mbs.AddNode(ei.NodePointGround(referenceCoordinates=[0, 0, 0]))
+    mgnd = [mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ngnd, coordinate=k)) for k in range(3)]
+
+    # hub: all of Mn (hub + nacelle + tower generalized mass) translates with it (MODEL.md §1)
+    w0 = np.array([-omega0_rad_s, 0.0, 0.0])
+    nh = mbs.AddNode(ei.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6,
+                                          initialVelocities=[0, 0, 0, *w0]))
+    j_hub = turbine.deck.hub_inertia_kg_m2 if hasattr(turbine.deck, "hub_inertia_kg_m2") else 115926.0
+    hub = mbs.AddObject(ei.ObjectRigidBody(nodeNumber=nh, mass=nac.mass_kg,
+                                           inertia=[j_hub, j_hub, j_hub, 0, 0, 0]))
+    mh = [mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=nh, coordinate=k)) for k in range(6)]
+    mbs.AddObject(ei.ObjectConnectorCoordinateSpringDamper(markerNumbers=[mgnd[0], mh[0]],
+                  stiffness=nac.k_fore_aft_n_m, damping=nac.c_fore_aft_n_s_m))
+    mbs.AddObject(ei.ObjectConnectorCoordinateSpringDamper(markerNumbers=[mgnd[1], mh[1]],
+                  stiffness=nac.k_side_side_n_m, damping=nac.c_side_side_n_s_m))
+    # pre-roll dashpots on the nacelle (about critical), released before t = 0
+    m_all = nac.mass_kg + 3 * b.m0
+    hub_pre = [mbs.AddObject(ei.ObjectConnectorCoordinateSpringDamper(
+        markerNumbers=[mgnd[k], mh[k]], damping=2.0 * math.sqrt(kk * m_all)))
+        for k, kk in ((0, nac.k_fore_aft_n_m), (1, nac.k_side_side_n_m))]
+    mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[mgnd[2], mh[2]]))
+    mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[mgnd[1], mh[4]]))
+    mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[mgnd[1], mh[5]]))
+    # prescribed rotation phi_x = -(angle turned): the offset is set before every step
+    drive = mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[mgnd[0], mh[3]], offset=0.0))
+
+    xn = sec.x_nodes_m
+    nn = xn.size
+    preroll = []
+    c_pre = 2.0 * math.sqrt(b.ke_in * b.m2_in)    # about critical for the first in-plane mode
+    k_x0 = int(np.argmin(np.abs(xn - x0s[0]))) if x0s else -1
+    blade_nodes, blade_ref, node_rot = [], np.zeros((3, nn, 3)), []
+    for i in range(3):
+        psi = psi_start + 2 * math.pi * i / 3
+        e_i, e_j = _unit_vectors(psi)
+        base = np.column_stack([e_i, e_j, np.cross(e_i, e_j)])
+        nodes, rots = [], []
+        for k in range(nn):
+            # structural twist about the pitch axis (positive twist turns the chord towards flap)
+            R = base @ RotationMatrixX(-sec.twist_nodes_rad[k])
+            pos = (r_hub + xn[k]) * e_i
+            vel = np.cross(w0, pos)
+            w_loc = R.T @ w0
+            nodes.append(mbs.AddNode(ei.NodeRigidBodyRotVecLG(
+                referenceCoordinates=[*pos, *RotationMatrix2RotationVector(R)],
+                initialVelocities=[*vel, *w_loc])))
+            rots.append(R)
+            blade_ref[i, k] = pos
+        for k in range(nn - 1):
+            bs = exu.BeamSection()
+            bs.stiffnessMatrix = np.diag([sec.ea[k], sec.ga[k], sec.ga[k], sec.gj[k],
+                                          sec.ei_flap[k], sec.ei_edge[k]]).tolist()
+            bs.dampingMatrix = np.diag([sec.damping_edge_s * sec.ea[k], sec.damping_edge_s * sec.ga[k],
+                                        sec.damping_flap_s * sec.ga[k], sec.damping_flap_s * sec.gj[k],
+                                        sec.damping_flap_s * sec.ei_flap[k],
+                                        sec.damping_edge_s * sec.ei_edge[k]]).tolist()
+            bs.massPerLength = float(sec.mass[k])
+            bs.inertia = np.diag([sec.i_flap[k] + sec.i_edge[k], sec.i_flap[k], sec.i_edge[k]]).tolist()
+            beam = mbs.AddObject(ei.ObjectBeamGeometricallyExact(
+                nodeNumbers=[nodes[k], nodes[k + 1]], length=float(xn[k + 1] - xn[k]), sectionData=bs))
+            if g:
+                mbs.AddLoad(ei.LoadMassProportional(markerNumber=mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=beam)),
+                                                    loadVector=[0, 0, -g]))
+        # clamp at the hub radius
+        mroot = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=hub, localPosition=list(r_hub * e_i)))
+        mbs.AddObject(ei.ObjectJointGeneric(markerNumbers=[mroot, mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nodes[0]))],
+                                            constrainedAxes=[1] * 6, rotationMarker0=rots[0].tolist(),
+                                            rotationMarker1=np.eye(3).tolist()))
+        blade_nodes.append(nodes)
+        node_rot.append(rots)
+        # pre-roll dashpot: tip relative to the hub (rotating with it), released before t = 0
+        mtip_h = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=hub, localPosition=list(blade_ref[i, -1])))
+        preroll.append(mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
+            markerNumbers=[mtip_h, mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nodes[-1]))],
+            damping=np.diag([c_pre, c_pre, c_pre, 0, 0, 0]).tolist(), rotationMarker1=rots[-1].T.tolist())))
+
+    asm = Assembly(mbs=mbs, sc=sc, sections=sec, psi_start=psi_start, hub_node=nh, hub_coord=np.zeros(6, int),
+                   blade_nodes=blade_nodes, blade_coord=np.zeros((3, nn, 3), int), blade_ref=blade_ref,
+                   damper_node_index=k_x0, hub_drive=drive, preroll_dashpots=preroll, preroll_damping=c_pre,
+                   preroll_hub_dashpots=hub_pre,
+                   preroll_hub_damping=[2.0 * math.sqrt(nac.k_fore_aft_n_m * m_all),
+                                        2.0 * math.sqrt(nac.k_side_side_n_m * m_all)])
+
+    if devices.has_dampers:
+        asm.damper_coord = np.zeros((3, 3), int)
+        asm.damper_ref = np.zeros((3, 3))
+        asm.damper_k = np.array([*(d.stiffness_n_m for d in devices.blade), devices.nacelle.stiffness_n_m])
+        asm.damper_c = np.array([*(d.damping_n_s_m for d in devices.blade), devices.nacelle.damping_n_s_m])
+        ks = []
+        for i, dev in enumerate(devices.blade):
+            psi = psi_start + 2 * math.pi * i / 3
+            e_i, e_j = _unit_vectors(psi)
+            A_d = np.column_stack([e_j, e_i, np.cross(e_j, e_i)])   # local x along the slide
+            pos = blade_ref[i, k_x0]
+            nd = mbs.AddNode(ei.NodeRigidBodyRotVecLG(
+                referenceCoordinates=[*pos, *RotationMatrix2RotationVector(A_d)],
+                initialVelocities=[*np.cross(w0, pos), *(A_d.T @ w0)]))
+            jd = 1e-3 * dev.mass_kg   # a point mass; a small inertia keeps the rigid body regular
+            body = mbs.AddObject(ei.ObjectRigidBody(nodeNumber=nd, mass=dev.mass_kg, inertia=[jd, jd, jd, 0, 0, 0]))
+            if g and damper_gravity:
+                mbs.AddLoad(ei.LoadMassProportional(markerNumber=mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=body)),
+                                                    loadVector=[0, 0, -g]))
+            m0 = mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=blade_nodes[i][k_x0]))
+            m1 = mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nd))
+            rm0 = (node_rot[i][k_x0].T @ A_d).tolist()
+            mbs.AddObject(ei.ObjectJointPrismaticX(markerNumbers=[m0, m1], rotationMarker0=rm0,
+                                                   rotationMarker1=np.eye(3).tolist()))
+            K = np.zeros((6, 6))
+            C = np.zeros((6, 6))
+            K[0, 0], C[0, 0] = dev.stiffness_n_m, dev.damping_n_s_m
+            spring = mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
+                markerNumbers=[m0, m1], stiffness=K.tolist(), damping=C.tolist(), rotationMarker0=rm0,
+                rotationMarker1=np.eye(3).tolist()))
+            asm.damper_nodes.append(nd)
+            asm.damper_springs.append(spring)
+            asm.damper_ref[i] = pos
+            if dev.cable_tension_n > 0:
+                l_cab = L - dev.location_m
+                if options.cable == "steel":
+                    area = dev.cable_tension_n / 250e6
+                    k_cab = STEEL_YOUNGS_MODULUS_PA * area / l_cab
+                    cab = mbs.AddObject(ei.ObjectConnectorSpringDamper(
+                        markerNumbers=[mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=nd)),
+                                       mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=blade_nodes[i][-1]))],
+                        referenceLength=l_cab - dev.cable_tension_n / k_cab, stiffness=k_cab))
+                else:
+                    k_cab = 0.0
+                    cab = mbs.AddObject(ei.ObjectConnectorSpringDamper(
+                        markerNumbers=[mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=nd)),
+                                       mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=blade_nodes[i][-1]))],
+                        referenceLength=l_cab, stiffness=0.0, force=dev.cable_tension_n))
+                asm.cables.append(cab)
+                ks.append(k_cab)
+        asm.cable_stiffness_n_m = np.array(ks)
+        # nacelle damper: a point mass sliding side-to-side with the hub
+        nd_dev = devices.nacelle
+        ndn = mbs.AddNode(ei.NodePoint(referenceCoordinates=[0.0, 0.0, 0.0]))
+        mbs.AddObject(ei.MassPoint(physicsMass=nd_dev.mass_kg, nodeNumber=ndn))
+        mn = [mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ndn, coordinate=k)) for k in range(3)]
+        mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[mh[0], mn[0]]))
+        mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[mgnd[2], mn[2]]))
+        asm.nacelle_damper_spring = mbs.AddObject(ei.ObjectConnectorCoordinateSpringDamper(
+            markerNumbers=[mh[1], mn[1]], stiffness=nd_dev.stiffness_n_m, damping=nd_dev.damping_n_s_m))
+        asm._nacelle_damper_node = ndn
+
+    # nodal loads (aerodynamics; updated every step) through one generic object over the blade nodes
+    all_nodes = [n for nodes in blade_nodes for n in nodes]
+    asm.n_load = 6 * len(all_nodes)
+    asm.load_object = mbs.AddObject(ei.ObjectGenericODE2(nodeNumbers=all_nodes, forceVector=[0.0] * asm.n_load))
+    asm.load_coord = (np.arange(3)[:, None, None] * nn * 6 + np.arange(nn)[None, :, None] * 6
+                      + np.arange(3)[None, None, :])
+    if station_r_m is not None:
+        asm.load_weights = load_weights(xn, np.asarray(station_r_m, dtype=float))
+    mbs.Assemble()
+
+    for i in range(3):
+        for k, n in enumerate(blade_nodes[i]):
+            asm.blade_coord[i, k] = mbs.GetNodeODE2Index(n) + np.arange(3)
+    asm.hub_coord = mbs.GetNodeODE2Index(nh) + np.arange(6)
+    for i, n in enumerate(asm.damper_nodes):
+        asm.damper_coord[i] = mbs.GetNodeODE2Index(n) + np.arange(3)
+    if devices.has_dampers:
+        asm.nacelle_damper_coord = mbs.GetNodeODE2Index(asm._nacelle_damper_node) + 1
+    return asm

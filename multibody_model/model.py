@@ -1,0 +1,414 @@
+"""The multibody model's entry point: a Case in, a SimulationResult out (same fields as the
+reduced model, its DOFs measured on the multibody state, see :mod:`multibody_model.observe`).
+
+A run has a pre-roll before t = 0 (MultibodyOptions.spin_up_s + settle_s): a static solve
+parked (gravity, the loads at t = 0, cable preload), a smooth spin-up to the case's speed and a
+settling time at speed, the loads held at their t = 0 values, the controller on. During the
+settling the cables' reference lengths are adjusted so each tension is T_cab at t = 0 (the
+cable is tensioned in operation; a preload on the undeformed blade would drop because the cable
+compresses the outer blade). The azimuth at t = 0 is the case's azimuth0.
+"""
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+
+import exudyn as exu
+
+from turbine.case import Case
+from turbine.constants import RPM_TO_RAD_S
+from turbine.errors import ModelInputError, SolverError
+from turbine.result import SimulationResult
+
+from .assembly import Assembly, MultibodyOptions, build_assembly
+from .observe import Observer
+
+__all__ = ["simulate", "MAX_DISPLACEMENT_M", "simulation_settings", "spin_angle"]
+
+MAX_DISPLACEMENT_M = 200.0
+"""A displacement above this (three blade lengths) is divergence, not a response."""
+
+DOF_NAMES = ("q1_in", "d1", "q2_in", "d2", "q3_in", "d3", "qn_in", "dn_in",
+             "q1_out", "q2_out", "q3_out", "qn_out")
+UNCONTROLLED = ("q1_in", "q2_in", "q3_in", "qn_in", "q1_out", "q2_out", "q3_out", "qn_out")
+ACTUATORS = ("ua1", "ua2", "ua3", "uan")
+
+
+def spin_angle(omega: float, t_pre: float, t_ramp: float) -> float:
+    """Rotor angle [rad] turned during the pre-roll (smoothstep ramp of length t_ramp, then at
+    speed): the ramp's mean speed is omega / 2."""
+    return omega * (0.5 * t_ramp + (t_pre - t_ramp))
+
+
+def simulation_settings(dt: float, t_end: float, rho: float, rel_tol: float = 1e-6,
+                        abs_tol: float = 1e-3, threads: int = 1) -> exu.SimulationSettings:
+    ss = exu.SimulationSettings()
+    ti = ss.timeIntegration
+    ti.numberOfSteps = max(1, int(round(t_end / dt)))
+    ti.endTime = t_end
+    ti.adaptiveStep = False
+    ti.generalizedAlpha.spectralRadius = rho
+    ti.generalizedAlpha.computeInitialAccelerations = True
+    ti.newton.relativeTolerance = rel_tol
+    ti.newton.absoluteTolerance = abs_tol
+    ss.parallel.numberOfThreads = threads
+    ti.newton.useModifiedNewton = True
+    ti.newton.modifiedNewtonContractivity = 0.8   # fewer Jacobians (numerical, the main cost)
+    ti.newton.maxIterations = 25
+    ti.verboseMode = 0
+    ss.solutionSettings.writeSolutionToFile = False
+    ss.solutionSettings.sensorsWritePeriod = 1e9
+    ss.displayComputationTime = True    # fills the solver's timers (nothing is printed at verboseMode 0)
+    ss.show.statistics = False
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    return ss
+
+
+class _Driver:
+    """Sets loads, controller forces, end stops and cable calibration before every step and
+    records the state after it."""
+
+    def __init__(self, case: Case, asm: Assembly, options: MultibodyOptions, t_pre: float):
+        self.case, self.asm, self.opt = case, asm, options
+        self.obs = Observer(asm)
+        sec = asm.sections
+        m_el = sec.mass * np.diff(sec.x_nodes_m)
+        node_mass = np.concatenate((m_el, [0.0])) * 0.5 + np.concatenate(([0.0], m_el)) * 0.5
+        tb = case.turbine.blade
+        self.obs.set_modal_filter(sec.x_nodes_m, node_mass, tb.phi_in, tb.phi_out)
+        self.t_pre = t_pre
+        self.omega = case.rpm * RPM_TO_RAD_S
+        self.dt = case.dt_s
+        self.n = case.n_steps
+        n_t = self.n + 1
+        self.dev = case.devices
+        self.has_d = case.devices.has_dampers
+        self.q = np.full((n_t, 12), np.nan)
+        self.qd = np.full((n_t, 12), np.nan)
+        self.u = np.zeros((n_t, 4))
+        self.tension = np.zeros((n_t, 3))
+        self.cable_force = np.zeros((n_t, 3))
+        self.fail_t = None
+        self.fail_msg = ""
+        self.stop_hits = np.zeros(4, dtype=int)
+        self.stop_first_s = None
+        self.progress = options.progress
+        self._last_pct = -1
+        self.sd = asm.mbs.systemData
+        # loads: nodal forces per blade node (n_t, 3, n_nodes), out of plane and in plane
+        self.FN = self.FT = None
+        if case.loads is not None:
+            dist = case.loads.distributed
+            if dist is None:
+                raise ModelInputError("the multibody model needs distributed loads (pN, pT per station); "
+                                      "these loads carry only generalized forces")
+            t_l = case.loads.time_s
+            t = case.time_s
+            if t[-1] > t_l[-1] + 1e-9:
+                raise ModelInputError(f"loads cover 0..{t_l[-1]:g} s, the run needs 0..{t[-1]:g} s")
+            W = asm.load_weights
+            pN = np.asarray(dist["pN"])
+            pT = np.asarray(dist["pT"])
+            if pN.shape[0] == t_l.size and np.allclose(t_l[:t.size], t) if t_l.size >= t.size else False:
+                pN, pT = pN[:t.size], pT[:t.size]
+            else:
+                idx = np.clip(np.searchsorted(t_l, t), 1, t_l.size - 1)
+                a = ((t - t_l[idx - 1]) / (t_l[idx] - t_l[idx - 1]))[:, None, None]
+                pN = (1 - a) * pN[idx - 1] + a * pN[idx]
+                pT = (1 - a) * pT[idx - 1] + a * pT[idx]
+            self.FN = np.einsum("tbs,ks->tbk", pN, W)
+            self.FT = np.einsum("tbs,ks->tbk", pT, W)
+        self.force = np.zeros(asm.n_load)
+        # controller: the collocated terms (own stroke and stroke rate) act through the damper's
+        # spring and dashpot (implicit); the rest is applied each step (zero-order hold)
+        self.G = None
+        if case.controller is not None:
+            G = np.asarray(case.controller.gain, dtype=float)
+            self.G = G
+            self.u_off = np.asarray(case.controller.offset, dtype=float)
+            col = np.array([1, 3, 5, 7])
+            self.g_col_x = G[np.arange(4), col].copy()
+            self.g_col_v = G[np.arange(4), 12 + col].copy()
+            self.G_exp = G.copy()
+            self.G_exp[np.arange(4), col] = 0.0
+            self.G_exp[np.arange(4), 12 + col] = 0.0
+            self.u_lim = np.array([*(b.force_limit_n for b in case.devices.blade), case.devices.nacelle.force_limit_n])
+            if np.any(np.isfinite(self.u_lim)):
+                # saturation needs the whole force known at the start of the step
+                self.g_col_x[:] = 0.0
+                self.g_col_v[:] = 0.0
+                self.G_exp = G.copy()
+        if self.has_d:
+            self.k_pass = asm.damper_k.copy()
+            self.c_pass = asm.damper_c.copy()
+            self.lim = np.array([*(b.stroke_limit_m for b in case.devices.blade), case.devices.nacelle.stroke_limit_m])
+            k_col = self.k_pass + (self.g_col_x if self.G is not None else 0.0)
+            if np.any(k_col <= 0):
+                raise ModelInputError("the feedback gain on a damper's own stroke makes its effective spring "
+                                      "negative; the multibody model cannot apply it implicitly")
+            self.k_state = np.full(4, np.nan)
+            self.c_state = np.full(4, np.nan)
+            self.off_state = np.full(4, np.nan)
+            self.in_stop = np.zeros(4, dtype=int)
+        self.t_cab = np.array([b.cable_tension_n for b in case.devices.blade]) if self.has_d else np.zeros(3)
+        self.cable_len_ref = None
+        if asm.cables and options.cable == "steel":
+            self.cable_len_ref = np.array([asm.mbs.GetObjectParameter(c, "referenceLength") for c in asm.cables])
+        self.u_explicit = np.zeros(4)
+        self.t_init_tension = None
+        self.pulse = None
+        self._pulse_on = False
+        self._pre_f = 1.0
+
+    # ---- forces ---------------------------------------------------------------------------
+    def _set_loads(self, k_step: int, psi: float):
+        """Nodal forces for the coming step (step index k_step, azimuth psi at its end)."""
+        pulse = self.pulse is not None and 0 < k_step * self.dt <= float(self.pulse.get("duration_s", 0.2)) + 1e-12
+        if self.FN is None and not pulse and not self._pulse_on:
+            return
+        k = min(max(k_step, 0), self.n)
+        f = self.force
+        f[:] = 0.0
+        lc = self.asm.load_coord
+        for i in range(3):
+            ps = psi + 2 * math.pi * i / 3
+            c, s = math.cos(ps), math.sin(ps)
+            if self.FN is not None:
+                fn, ft = self.FN[k, i], self.FT[k, i]
+                f[lc[i, :, 0]] = fn
+                f[lc[i, :, 1]] = ft * c
+                f[lc[i, :, 2]] = -ft * s
+            if pulse:
+                a = float(self.pulse.get("pattern", (1.0, 1.0, 1.0))[i])
+                f_in, f_out = a * float(self.pulse.get("blade_in", 0.0)), a * float(self.pulse.get("blade_out", 0.0))
+                f[lc[i, -1, 0]] += f_out
+                f[lc[i, -1, 1]] += f_in * c
+                f[lc[i, -1, 2]] -= f_in * s
+        self._pulse_on = pulse
+        self.asm.mbs.SetObjectParameter(self.asm.load_object, "forceVector", f)
+
+    def _set_dampers(self, x: np.ndarray):
+        """Spring, dashpot and offset of each damper for the next step: passive + collocated
+        feedback + end stop; the explicit feedback and the stop preload enter as the offset."""
+        mbs = self.asm.mbs
+        d = x[[1, 3, 5, 7]]
+        k = self.k_pass.copy()
+        c = self.c_pass.copy()
+        f = np.zeros(4)
+        if self.G is not None:
+            u = self.u_off - self.G_exp @ x
+            if np.any(np.isfinite(self.u_lim)):
+                u = np.clip(u, -self.u_lim, self.u_lim)
+            self.u_explicit = u
+            k += self.g_col_x
+            c += self.g_col_v
+            f += u
+        over = np.abs(d) > self.lim
+        if np.any(over & (self.in_stop == 0)):
+            self.stop_hits += over & (self.in_stop == 0)
+            if self.stop_first_s is None:
+                self.stop_first_s = self.t_now
+        self.in_stop = over.astype(int)
+        ks, cs = self.opt.stop_stiffness_n_m, self.opt.stop_damping_n_s_m
+        k = k + ks * over
+        c = c + cs * over
+        f = f + ks * self.lim * np.sign(d) * over
+        off = f / k
+        for j in range(4):
+            if k[j] != self.k_state[j] or c[j] != self.c_state[j] or off[j] != self.off_state[j]:
+                if j < 3:
+                    obj = self.asm.damper_springs[j]
+                    K = np.zeros((6, 6))
+                    C = np.zeros((6, 6))
+                    K[0, 0], C[0, 0] = k[j], c[j]
+                    if k[j] != self.k_state[j]:
+                        mbs.SetObjectParameter(obj, "stiffness", K)
+                    if c[j] != self.c_state[j]:
+                        mbs.SetObjectParameter(obj, "damping", C)
+                    mbs.SetObjectParameter(obj, "offset", [off[j], 0, 0, 0, 0, 0])
+                else:
+                    obj = self.asm.nacelle_damper_spring
+                    if k[j] != self.k_state[j]:
+                        mbs.SetObjectParameter(obj, "stiffness", float(k[j]))
+                    if c[j] != self.c_state[j]:
+                        mbs.SetObjectParameter(obj, "damping", float(c[j]))
+                    mbs.SetObjectParameter(obj, "offset", float(off[j]))
+        self.k_state, self.c_state, self.off_state = k, c, off
+
+    def _calibrate_cables(self, tension: np.ndarray, gain: float):
+        """Move each cable's reference length so its tension approaches T_cab."""
+        if self.cable_len_ref is None:
+            return
+        dl = gain * (tension - self.t_cab) / self.asm.cable_stiffness_n_m
+        self.cable_len_ref = self.cable_len_ref + dl
+        for j, c in enumerate(self.asm.cables):
+            self.asm.mbs.SetObjectParameter(c, "referenceLength", float(self.cable_len_ref[j]))
+
+    def _preroll_damping(self, t1: float):
+        """The pre-roll dashpots: full until 0.6 settle_s before t = 0, released linearly by
+        0.2 settle_s before it (slowly, so the release itself excites nothing), then off."""
+        a, b_ = -0.6 * self.opt.settle_s, -0.2 * self.opt.settle_s
+        f = 1.0 if t1 <= a else (0.0 if t1 >= b_ else (b_ - t1) / (b_ - a))
+        if f == self._pre_f:
+            return
+        self._pre_f = f
+        c = f * self.asm.preroll_damping
+        mbs = self.asm.mbs
+        for obj in self.asm.preroll_dashpots:
+            if f == 0.0:
+                mbs.SetObjectParameter(obj, "activeConnector", False)
+            else:
+                mbs.SetObjectParameter(obj, "damping", np.diag([c, c, c, 0, 0, 0]))
+        for obj, c0 in zip(self.asm.preroll_hub_dashpots, self.asm.preroll_hub_damping):
+            if f == 0.0:
+                mbs.SetObjectParameter(obj, "activeConnector", False)
+            else:
+                mbs.SetObjectParameter(obj, "damping", f * c0)
+
+    def turned(self, t: float) -> float:
+        """Rotor angle [rad] turned since the start of the pre-roll, at case time t."""
+        tau = t + self.t_pre
+        tr = self.opt.spin_up_s if self.omega > 0 else 0.0
+        if tau <= 0.0:
+            return 0.0
+        if tau < tr:
+            s = tau / tr
+            # integral of the smoothstep speed ramp 3 s^2 - 2 s^3
+            return self.omega * tr * (s**3 - 0.5 * s**4)
+        return self.omega * (0.5 * tr + tau - tr)
+
+    # ---- the step hook ------------------------------------------------------------------------
+    def pre_step(self, mbs, t_solver: float) -> bool:
+        t = t_solver - self.t_pre           # case time at the start of the coming step
+        self.t_now = t
+        qv = self.sd.GetODE2Coordinates(copy=False)
+        vv = self.sd.GetODE2Coordinates_t(copy=False)
+        if not (np.all(np.isfinite(qv)) and np.all(np.isfinite(vv))):
+            self.fail_t, self.fail_msg = t, f"NaN or Inf in the state at t = {t:.3f} s"
+            return False
+        if np.max(np.abs(qv[self.obs.translation_index])) > MAX_DISPLACEMENT_M:
+            self.fail_t, self.fail_msg = t, (f"|displacement| above {MAX_DISPLACEMENT_M:g} m (divergence) "
+                                             f"at t = {t:.3f} s")
+            return False
+        x, psi, psi_dot = self.obs.state(qv, vv)
+        tension, fc = self.obs.cables(qv, self.cable_len_ref, self.t_cab, self.opt.cable)
+        k_step = int(round(t / self.dt))
+        if t > -0.5 * self.dt and k_step <= self.n:
+            # record the state at the start of the step = the end of the previous one
+            if k_step == 0 and self.cable_len_ref is not None:
+                self._calibrate_cables(tension, 1.0)       # exact at the initial state
+                tension, fc = self.obs.cables(qv, self.cable_len_ref, self.t_cab, self.opt.cable)
+                self.t_init_tension = tension.copy()
+            self._record(k_step, x, tension, fc)
+        else:
+            if self.cable_len_ref is not None and t > -self.opt.settle_s:
+                self._calibrate_cables(tension, 0.02)
+            self._preroll_damping(t + self.dt)
+        # the rotor angle at the end of the coming step (spin-up before t = 0)
+        t1 = t + self.dt
+        turned = self.turned(t1)
+        mbs.SetObjectParameter(self.asm.hub_drive, "offset", -turned)
+        self._set_loads(int(round(t1 / self.dt)) if t1 > 0 else 0, self.asm.psi_start + turned)
+        if self.has_d:
+            self._set_dampers(self.obs.modal_state(qv, vv)[0] if self.G is not None else x)
+        if self.progress and self.n > 0:
+            pct = int(100 * max(t, 0.0) / (self.n * self.dt))
+            if pct != self._last_pct and pct % 2 == 0:
+                self._last_pct = pct
+                bar = "#" * (pct // 4)
+                print(f"\r  multibody [{bar:<25}] {pct:3d} %  t = {max(t, 0):7.1f} s", end="", file=sys.stderr)
+        return True
+
+    def _record(self, k: int, x: np.ndarray, tension, fc):
+        self.q[k] = x[:12]
+        self.qd[k] = x[12:]
+        if self.has_d and self.G is not None:
+            col = np.array([1, 3, 5, 7])
+            self.u[k] = self.u_explicit - self.g_col_x * x[col] - self.g_col_v * x[12 + col]
+        self.tension[k] = tension
+        self.cable_force[k] = fc
+
+    def finish(self):
+        """Record the final state (after the last step)."""
+        qv = self.sd.GetODE2Coordinates(copy=False)
+        vv = self.sd.GetODE2Coordinates_t(copy=False)
+        if np.all(np.isfinite(qv)):
+            x, _, _ = self.obs.state(qv, vv)
+            tension, fc = self.obs.cables(qv, self.cable_len_ref, self.t_cab, self.opt.cable)
+            self._record(self.n, x, tension, fc)
+
+
+def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failure: bool = False,
+             q_pulse: dict | None = None) -> SimulationResult:
+    """Run the case on the multibody model.
+
+    q_pulse (for free-decay identification): {'blade_in': N, 'blade_out': N, 'duration_s': s,
+    'pattern': (a1, a2, a3)} a tip force a_i (blade_in e_j + blade_out X) on blade i over the
+    first duration_s after t = 0.
+    """
+    opt = options or MultibodyOptions()
+    omega = case.rpm * RPM_TO_RAD_S
+    t_pre = opt.spin_up_s + opt.settle_s
+    psi_start = case.azimuth0_rad - spin_angle(omega, t_pre, opt.spin_up_s)
+    r_st = case.loads.distributed["r_m"] if case.loads is not None and case.loads.distributed else None
+    asm = build_assembly(case.turbine, case.devices, psi_start=psi_start, options=opt,
+                         gravity=case.gravity, damper_gravity=case.damper_gravity, station_r_m=r_st)
+    drv = _Driver(case, asm, opt, t_pre)
+    mbs = asm.mbs
+    wall0 = time.perf_counter()
+    drv.t_now = -t_pre
+    drv._set_loads(0, psi_start)
+    mbs.SetPreStepUserFunction(drv.pre_step)
+    ss = simulation_settings(case.dt_s, t_pre + case.duration_s, opt.spectral_radius, opt.newton_rel_tol,
+                             opt.newton_abs_tol, opt.threads)
+    drv.pulse = q_pulse
+    failed = False
+    solver = exu.MainSolverImplicitSecondOrder()
+    try:
+        done = solver.SolveSystem(mbs, ss)
+    except Exception as e:
+        done = False
+        if drv.fail_t is None:
+            drv.fail_t = mbs.systemData.GetTime() - t_pre
+            drv.fail_msg = f"solver failure at t = {drv.fail_t:.3f} s: {str(e).splitlines()[0] if str(e) else type(e).__name__}"
+    if drv.fail_t is None and not done:
+        drv.fail_t = mbs.systemData.GetTime() - t_pre
+        drv.fail_msg = f"solver stopped at t = {drv.fail_t:.3f} s (Newton did not converge)"
+    if drv.fail_t is None:
+        drv.finish()
+    else:
+        failed = True
+    if opt.progress:
+        print("", file=sys.stderr)
+    wall = time.perf_counter() - wall0
+    if failed and raise_on_failure:
+        raise SolverError(drv.fail_msg, float(drv.fail_t))
+    t = case.time_s
+    n_ok = t.size if not failed else int(np.sum(np.all(np.isfinite(drv.q), axis=1)))
+    names = DOF_NAMES if case.devices.has_dampers else UNCONTROLLED
+    cols = [DOF_NAMES.index(n) for n in names]
+    meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), n_elements=opt.n_elements,
+                cable_model_multibody=opt.cable if case.devices.has_cables else None, pre_roll_s=t_pre)
+    if case.devices.has_dampers:
+        meta["stroke_exceeded"] = bool(drv.stop_hits.any())
+        meta["stroke_exceeded_first_s"] = drv.stop_first_s
+        meta["stop_hits"] = drv.stop_hits.tolist()
+    tm = solver.timer
+    meta["solver"] = dict(steps=int(solver.it.currentStepIndex), newton_iterations=int(solver.it.newtonStepsCount),
+                          jacobians=int(solver.it.newtonJacobiCount),
+                          time_s={k: float(getattr(tm, k)) for k in ("jacobianODE2", "ODE2RHS", "factorization",
+                                                                     "massMatrix", "newtonIncrement", "python",
+                                                                     "reactionForces", "total")})
+    if drv.t_init_tension is not None:
+        meta["initial_tension_N"] = drv.t_init_tension.tolist()
+    return SimulationResult(
+        model="multibody", t=t[:n_ok], q=drv.q[:n_ok, cols].T.copy(), qd=drv.qd[:n_ok, cols].T.copy(),
+        dof_names=names, u=drv.u[:n_ok].T.copy() if case.devices.has_dampers else np.zeros((0, n_ok)),
+        actuator_names=ACTUATORS if case.devices.has_dampers else (),
+        cable_force=drv.cable_force[:n_ok].T.copy(), cable_tension=drv.tension[:n_ok].T.copy(),
+        params=dict(device=case.devices.kind, rpm=case.rpm, cable=case.cable_model, dt_s=case.dt_s,
+                    duration_s=case.duration_s, n_elements=opt.n_elements, multibody_cable=opt.cable),
+        meta=meta, failed=failed, message=drv.fail_msg)

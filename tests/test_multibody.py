@@ -1,0 +1,157 @@
+"""The Exudyn multibody model: frequencies against an independent beam FE, the paper and the NREL
+report, convergence under refinement, centrifugal stiffening, loads, cables, failure reporting."""
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from multibody_model import MultibodyOptions, simulate
+from multibody_model.assembly import load_weights
+from multibody_model.frequencies import fit_damped_frequency, natural_frequencies, parked_modes
+from turbine.case import Case, StateFeedback
+from turbine.constants import NREL_TOWER_FA_HZ, NREL_TOWER_SS_HZ, PAPER_BLADE_IN_PLANE_HZ, PAPER_BLADE_OUT_OF_PLANE_HZ
+from turbine.devices import make_devices
+
+from beam_fe import blade_frequencies
+
+
+def _fe(nrel, rpm=0.0):
+    d = nrel.deck.blades[0]
+    L = nrel.blade_length_m
+    f, kinds = blade_frequencies(d.span_fraction * L, d.mass_per_length, d.edge_stiffness, d.flap_stiffness,
+                                 d.structural_twist_rad, n_el=120, omega=rpm * math.pi / 30,
+                                 hub_radius=nrel.hub_radius_m)
+    return (next(x for x, k in zip(f, kinds) if k == "out"), next(x for x, k in zip(f, kinds) if k == "in"))
+
+
+@pytest.fixture(scope="module")
+def parked(nrel):
+    return parked_modes(nrel)
+
+
+def _lowest(modes, group):
+    return min(m["frequency_hz"] for m in modes if m["group"] == group)
+
+
+def test_parked_blade_modes_match_an_independent_beam_fe(nrel, parked):
+    # the lowest blade modes of the assembled rotor are the uncoupled ones (hub rotation held,
+    # cyclic flap / collective edge do not move the nacelle): a clamped blade, as in the FE
+    flap_fe, edge_fe = _fe(nrel)
+    assert _lowest(parked, "blade_out_of_plane") == pytest.approx(flap_fe, rel=0.01)
+    assert _lowest(parked, "blade_in_plane") == pytest.approx(edge_fe, rel=0.01)
+
+
+def test_parked_frequencies_against_paper_and_nrel(nrel):
+    f = natural_frequencies(nrel, 0.0)
+    assert f["blade_in_plane_hz"] == pytest.approx(PAPER_BLADE_IN_PLANE_HZ, rel=0.05)
+    assert f["blade_out_of_plane_hz"] == pytest.approx(PAPER_BLADE_OUT_OF_PLANE_HZ, rel=0.05)
+    assert f["tower_side_side_hz"] == pytest.approx(NREL_TOWER_SS_HZ, rel=0.03)
+    assert f["tower_fore_aft_hz"] == pytest.approx(NREL_TOWER_FA_HZ, rel=0.03)
+    assert len(f["blade_in_plane_all_hz"]) == 3 and len(f["blade_out_of_plane_all_hz"]) == 3
+
+
+def test_frequencies_converge_under_refinement(nrel, parked):
+    fine = parked_modes(nrel, MultibodyOptions(n_elements=48))
+    for g in ("blade_in_plane", "blade_out_of_plane"):
+        assert _lowest(parked, g) == pytest.approx(_lowest(fine, g), rel=0.005)
+    # and the error falls with refinement (lumped mass converges from below)
+    coarse = parked_modes(nrel, MultibodyOptions(n_elements=12))
+    for g in ("blade_in_plane", "blade_out_of_plane"):
+        assert abs(_lowest(coarse, g) - _lowest(fine, g)) > abs(_lowest(parked, g) - _lowest(fine, g))
+
+
+def test_damped_sinusoid_fit_recovers_a_known_signal():
+    dt = 0.01
+    t = np.arange(4000) * dt
+    x = 0.3 * np.exp(-0.02 * 2 * np.pi * 0.73 * t) * np.cos(2 * np.pi * 0.73 * t + 0.4) \
+        + 0.1 * np.exp(-0.01 * 7 * t) * np.cos(7 * t)
+    f, z = fit_damped_frequency(x, dt, 0.6, 0.9)
+    # decay rate sigma = 0.02 * 2 pi 0.73 at damped frequency 0.73 Hz: zeta = sigma / |lambda|
+    assert f == pytest.approx(0.73, rel=1e-4)
+    assert z == pytest.approx(0.02 / math.sqrt(1 + 0.02**2), rel=0.02)
+
+
+def test_load_weights_are_consistent_nodal_loads():
+    xn = np.linspace(0.0, 61.5, 25)
+    xs = np.array([0.0, 5.0, 13.0, 30.0, 44.0, 55.0, 61.5])
+    W = load_weights(xn, xs)
+    p = 100.0 + 20.0 * xs           # linear distributed load [N/m]
+    F = W @ p
+    assert F.sum() == pytest.approx(100.0 * 61.5 + 10.0 * 61.5**2, rel=1e-6)       # resultant
+    assert (F * xn).sum() == pytest.approx(50.0 * 61.5**2 + 20.0 / 3 * 61.5**3, rel=2e-3)  # moment
+
+
+def _short_case(nrel, kind, **kw):
+    dev = make_devices(kind, nrel, cable_tension_n=kw.pop("tension", 200e3))
+    return Case(nrel, dev, duration_s=kw.pop("duration_s", 2.0), **kw)
+
+
+FAST = MultibodyOptions(spin_up_s=3.0, settle_s=3.0)
+
+
+def test_cable_tension_is_calibrated_at_the_initial_state(nrel):
+    res = simulate(_short_case(nrel, "ccatmd", tension=200e3), FAST)
+    assert not res.failed, res.message
+    np.testing.assert_allclose(res.cable_tension[:, 0], 200e3, rtol=0.01)
+    # the steel cable is stiff: the tension follows the geometry once the dampers move
+    assert res.cable_tension.shape == (3, res.t.size)
+    assert res.dof_names == ("q1_in", "d1", "q2_in", "d2", "q3_in", "d3", "qn_in", "dn_in",
+                             "q1_out", "q2_out", "q3_out", "qn_out")
+
+
+def test_constant_tension_cable_keeps_its_tension(nrel):
+    res = simulate(_short_case(nrel, "ccatmd", tension=100e3), replace(FAST, cable="constant_tension"))
+    assert not res.failed, res.message
+    np.testing.assert_allclose(res.cable_tension, 100e3)
+
+
+def test_gravity_sag_of_a_parked_horizontal_blade_matches_the_fe(nrel):
+    # blade 1 horizontal (azimuth 90 deg: along +Y), parked, gravity only: the in-plane tip
+    # deflection (gravity is -Z = -e_j there... e_j = (0, 0, -1), so +q_in) against a static FE solve
+    from beam_fe import static_tip_deflection
+    case = Case(nrel, make_devices("none", nrel), rpm=0.0, duration_s=0.5, azimuth0_rad=math.pi / 2)
+    res = simulate(case, MultibodyOptions(spin_up_s=0.0, settle_s=12.0))
+    assert not res.failed, res.message
+    d = nrel.deck.blades[0]
+    L = nrel.blade_length_m
+    w_fe = static_tip_deflection(d.span_fraction * L, d.mass_per_length, d.edge_stiffness, d.flap_stiffness,
+                                 d.structural_twist_rad, load_dir="in")
+    assert res.dof("q1_in")[-1] == pytest.approx(w_fe[0], rel=0.03)
+    assert res.dof("q1_out")[-1] == pytest.approx(w_fe[1], rel=0.10, abs=2e-3)
+
+
+def test_divergence_is_reported_with_the_time(nrel):
+    case = _short_case(nrel, "atmd", duration_s=3.0)
+    G = np.zeros((4, 24))
+    G[:3, [12, 14, 16]] = -5e6 * np.eye(3)     # positive feedback of tip velocity: pumps energy
+    case = replace(case, controller=StateFeedback(G, "destabilising test gain"))
+    res = simulate(case, FAST)
+    assert res.failed
+    assert "t =" in res.message
+    assert res.t.size < case.time_s.size
+
+
+@pytest.mark.slow
+def test_centrifugal_stiffening_matches_the_fe(nrel):
+    flap0, edge0 = _fe(nrel, 0.0)
+    flap1, edge1 = _fe(nrel, 12.1)
+    p = natural_frequencies(nrel, 0.0)
+    r = natural_frequencies(nrel, 12.1)
+    d_flap = 100 * (r["blade_out_of_plane_hz"] / p["blade_out_of_plane_hz"] - 1)
+    d_edge = 100 * (r["blade_in_plane_hz"] / p["blade_in_plane_hz"] - 1)
+    assert 4.0 < d_flap < 10.0            # flap rises by several percent
+    assert 0.2 < d_edge < 1.5             # in-plane by about 1 %
+    assert d_flap == pytest.approx(100 * (flap1 / flap0 - 1), abs=1.0)
+    assert d_edge == pytest.approx(100 * (edge1 / edge0 - 1), abs=0.5)
+
+
+@pytest.mark.slow
+def test_600_s_ccatmd_run_completes(nrel):
+    from validation.runs import RunOptions, build_case
+    case, _, _ = build_case(nrel, RunOptions(device="ccatmd", tension_n=200e3, duration_s=600.0))
+    res = simulate(case)
+    assert not res.failed, res.message
+    assert res.t[-1] == pytest.approx(600.0)
+    np.testing.assert_allclose(res.cable_tension[:, 0], 200e3, rtol=0.01)
+    assert np.all(np.isfinite(res.q)) and np.max(np.abs(res.u)) > 0
