@@ -278,7 +278,7 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
         # nacelle damper: a point mass sliding side-to-side with the hub
         nd_dev = devices.nacelle
         ndn = mbs.AddNode(ei.NodePoint(referenceCoordinates=[0.0, 0.0, 0.0]))
-        mbs.AddObject(ei.MassPoint(physicsMass=nd_dev.mass_kg, nodeNumber=ndn))
+        mbs.AddObject(ei.MassPoint(mass=nd_dev.mass_kg, nodeNumber=ndn))
         mn = [mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=ndn, coordinate=k)) for k in range(3)]
         mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[mh[0], mn[0]]))
         mbs.AddObject(ei.CoordinateConstraint(markerNumbers=[mgnd[2], mn[2]]))

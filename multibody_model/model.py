@@ -157,10 +157,16 @@ class _Driver:
         self.cable_len_ref = None
         if asm.cables and options.cable == "steel":
             self.cable_len_ref = np.array([asm.mbs.GetObjectParameter(c, "referenceLength") for c in asm.cables])
+            self.cable_len_ref0 = self.cable_len_ref.copy()
         self.u_explicit = np.zeros(4)
         self.t_init_tension = None
         self.pulse = None
         self._pulse_on = False
+        self.frame_every = max(1, int(round(0.1 / self.dt)))       # 10 frames per second
+        n_f = self.n // self.frame_every + 1
+        self.frames_t = np.full(n_f, np.nan)
+        self.frames_blades = np.zeros((n_f, 3, asm.blade_coord.shape[1], 3))
+        self.frames_dampers = np.zeros((n_f, 3, 3))
         self._pre_f = 1.0
 
     # ---- forces ---------------------------------------------------------------------------
@@ -303,6 +309,8 @@ class _Driver:
                 tension, fc = self.obs.cables(qv, self.cable_len_ref, self.t_cab, self.opt.cable)
                 self.t_init_tension = tension.copy()
             self._record(k_step, x, tension, fc)
+            if k_step % self.frame_every == 0:
+                self._frame(k_step, qv)
         else:
             if self.cable_len_ref is not None and t > -self.opt.settle_s:
                 self._calibrate_cables(tension, 0.02)
@@ -316,11 +324,20 @@ class _Driver:
             self._set_dampers(self.obs.modal_state(qv, vv)[0] if self.G is not None else x)
         if self.progress and self.n > 0:
             pct = int(100 * max(t, 0.0) / (self.n * self.dt))
-            if pct != self._last_pct and pct % 2 == 0:
+            if pct != self._last_pct and pct % 5 == 0:
                 self._last_pct = pct
                 bar = "#" * (pct // 4)
                 print(f"\r  multibody [{bar:<25}] {pct:3d} %  t = {max(t, 0):7.1f} s", end="", file=sys.stderr)
         return True
+
+    def _frame(self, k: int, qv):
+        """Positions for the 3D view [m]: blade nodes and damper masses."""
+        j = k // self.frame_every
+        if j < self.frames_t.size:
+            self.frames_t[j] = k * self.dt
+            self.frames_blades[j] = self.asm.blade_ref + qv[self.asm.blade_coord]
+            if self.asm.damper_coord is not None:
+                self.frames_dampers[j] = self.asm.damper_ref + qv[self.asm.damper_coord]
 
     def _record(self, k: int, x: np.ndarray, tension, fc):
         self.q[k] = x[:12]
@@ -339,6 +356,8 @@ class _Driver:
             x, _, _ = self.obs.state(qv, vv)
             tension, fc = self.obs.cables(qv, self.cable_len_ref, self.t_cab, self.opt.cable)
             self._record(self.n, x, tension, fc)
+            if self.n % self.frame_every == 0:
+                self._frame(self.n, qv)
 
 
 def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failure: bool = False,
@@ -404,6 +423,16 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
                                                                      "reactionForces", "total")})
     if drv.t_init_tension is not None:
         meta["initial_tension_N"] = drv.t_init_tension.tolist()
+    if drv.cable_len_ref is not None:
+        # what a preload on the undeformed blade (reference length l - T/k) would have given at t = 0
+        k_c = asm.cable_stiffness_n_m
+        meta["preload_only_tension_N"] = (drv.t_cab - k_c * (drv.cable_len_ref0 - drv.cable_len_ref)).tolist()
+        meta["cable_stiffness_N_m"] = k_c.tolist()
+        meta["cable_shortening_m"] = (drv.cable_len_ref0 - drv.cable_len_ref).tolist()
+    ok_f = np.isfinite(drv.frames_t)
+    meta["frames"] = dict(t=drv.frames_t[ok_f], blades=drv.frames_blades[ok_f],
+                          dampers=drv.frames_dampers[ok_f] if case.devices.has_dampers else None,
+                          has_cables=bool(asm.cables))
     return SimulationResult(
         model="multibody", t=t[:n_ok], q=drv.q[:n_ok, cols].T.copy(), qd=drv.qd[:n_ok, cols].T.copy(),
         dof_names=names, u=drv.u[:n_ok].T.copy() if case.devices.has_dampers else np.zeros((0, n_ok)),

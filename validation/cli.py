@@ -298,6 +298,91 @@ def _mb_args(p):
                    help="multibody cable: elastic steel (default) or an ideal constant-tension tensioner")
 
 
+# --- validate / paper / view ------------------------------------------------------------
+def _out_dir(args) -> Path:
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise ModelInputError(f"--out {out}: exists and is not a folder")
+    out.mkdir(parents=True, exist_ok=True)
+    from validation.output import check_writable
+    check_writable(out / "report.md")
+    return out
+
+
+def _cmd_validate(args) -> tuple[int, dict]:
+    from validation.checks import ValidationPlan, run_validation
+    from validation.output import atomic_write_text
+    from validation.plots import plot_campbell, plot_comparison, plot_spectra
+    from validation.recording import record_runs, validation_blueprint
+    from validation.report import check_table, validation_markdown
+    out_dir = _out_dir(args)
+    tb = _turbine(args)
+    plan = ValidationPlan.quick() if args.quick else ValidationPlan()
+    if args.duration is not None:
+        plan = _replace_plan(plan, duration_s=check_range("--duration", args.duration, 10.0, 3600.0, "s"))
+    plan = _replace_plan(plan, seed=args.seed, rpm=_rpm(args))
+    v = run_validation(tb, plan, _mb_options(args), verbose=not args.quiet)
+    figs = {}
+    for name, fn in (("in_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_in", "blade 1 in-plane tip: reduced vs multibody")),
+                     ("out_of_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_out", "blade 1 out-of-plane tip")),
+                     ("in_plane_spectra.png", lambda p: plot_spectra(p, v["runs"], "q1_in", "blade 1 in-plane tip spectra")),
+                     ("campbell.png", lambda p: plot_campbell(p, v["campbell"]))):
+        fn(out_dir / name)
+        figs[name[:-4].replace("_", " ")] = name
+    rrd = out_dir / "validate.rrd"
+    md = validation_markdown(v, figs, plan.seed, rrd.name)
+    labels = [k for k in v["runs"] if "multibody" in v["runs"][k] and not v["runs"][k]["multibody"].failed]
+    freq_md = "\n".join(md.split("## Frequencies (Hz)")[1].split("## Responses")[0].splitlines())
+    record_runs(rrd, v["runs"], loads=v["loads"], markdown="# Checks\n\n" + check_table(v["checks"]),
+                blueprint=validation_blueprint(labels), documents={"frequencies": "# Frequencies (Hz)\n" + freq_md,
+                                                                   "report_full": md})
+    atomic_write_text(out_dir / "report.md", md)
+    result = {"passed": v["passed"], "checks": [c.as_dict() for c in v["checks"]],
+              "n_checks": len(v["checks"]), "n_failed": sum(not c.passed for c in v["checks"]),
+              "findings": [{k: f[k] for k in f if k != "detail"} | ({"detail": f["detail"]} if "detail" in f else {})
+                           for f in v["findings"]],
+              "frequencies": v["frequencies"], "campbell": v["campbell"], "quick": bool(args.quick),
+              "plan": v["plan"], "seed": plan.seed, "n_elements": v["n_elements"], "wall_s": v["wall_s"],
+              "report": str(out_dir / "report.md"), "rrd": str(rrd)}
+    return (EXIT_OK if v["passed"] else EXIT_CHECK_FAILED), result
+
+
+def _replace_plan(plan, **kw):
+    from dataclasses import replace as _r
+    return _r(plan, **kw)
+
+
+def _print_validate(out):
+    for c in out["checks"]:
+        mark = "pass" if c["passed"] else "FAIL"
+        print(f"  [{mark}] {c['name']:58s} {c['value']!s:>12.10} (ref {c['reference']!s:.8}, tol {c['tolerance']:g}, {c['kind']})")
+    for f in out["findings"]:
+        print(f"  * {f['name']}: {f['text']}")
+    print(f"{out['n_checks'] - out['n_failed']} of {out['n_checks']} checks pass; report {out['report']}, "
+          f"recording {out['rrd']}")
+
+
+def _cmd_view(args) -> tuple[int, dict]:
+    import shutil
+    import subprocess
+    p = Path(args.file)
+    if not p.is_file():
+        raise ModelInputError(f"FILE {p}: no such recording")
+    exe = shutil.which("rerun")
+    if exe is None:
+        raise ModelInputError("the rerun viewer is not installed (pip install 'rerun-sdk==0.41.*')")
+    cmd = [exe, str(p)]
+    if args.web:
+        cmd = [exe, "--web-viewer", "--bind", "127.0.0.1", "--web-viewer-port", str(args.port), str(p)]
+        print(f"ccatmd view: web viewer on http://127.0.0.1:{args.port}", file=sys.stderr)
+    code = subprocess.call(cmd)
+    return (EXIT_OK if code == 0 else EXIT_CHECK_FAILED), {"file": str(p), "web": bool(args.web), "exit": code}
+
+
+def _print_view(out):
+    pass
+
+
 def _device_args(p, stability=False):
     p.add_argument("--device", default="ccatmd", choices=("none", "tmd", "atmd", "ccatmd"))
     p.add_argument("--tension", type=float, default=100e3, help="cable pre-tension [N] (ccatmd)")
@@ -372,6 +457,20 @@ def _build_parser() -> argparse.ArgumentParser:
     _common(st)
     _device_args(st, stability=True)
     COMMANDS["stability"] = (_cmd_stability, _print_stability)
+    va = sub.add_parser("validate", help="cross-check the reduced model against the multibody model")
+    _common(va, seed=True)
+    _mb_args(va)
+    va.add_argument("--quick", action="store_true", help="60 s runs of none / tmd / ccatmd200 (about 3 min)")
+    va.add_argument("--duration", type=float, default=None, help="simulated time per run [s] (default 600, quick 60)")
+    va.add_argument("--out", default="ccatmd-validate", metavar="DIR", help="folder for report.md, validate.rrd, figures")
+    va.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    COMMANDS["validate"] = (_cmd_validate, _print_validate)
+    vw = sub.add_parser("view", help="open a recording in the Rerun viewer")
+    vw.add_argument("file", metavar="FILE.rrd")
+    vw.add_argument("--web", action="store_true", help="serve the web viewer on 127.0.0.1")
+    vw.add_argument("--port", type=int, default=9090, help="web viewer port")
+    vw.add_argument("--json", action="store_true")
+    COMMANDS["view"] = (_cmd_view, _print_view)
     return p
 
 

@@ -27,3 +27,77 @@ def plot_loads(path, t, in_plane, out_of_plane, title: str, window_s: float | No
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
+
+
+def plot_comparison(path, runs: dict, dof: str, title: str, window_s: float = 100.0) -> None:
+    """One panel per case: `dof` of both models over the last window_s seconds."""
+    labels = [k for k in runs if "multibody" in runs[k] and "reduced" in runs[k]]
+    if not labels:
+        return
+    fig, ax = plt.subplots(len(labels), 1, figsize=(10, 2.2 * len(labels) + 0.6), sharex=True, squeeze=False)
+    for a, lab in zip(ax[:, 0], labels):
+        for model, style in (("reduced", dict(lw=0.8)), ("multibody", dict(lw=0.8, alpha=0.75))):
+            r = runs[lab][model]
+            if dof in r.dof_names:
+                sel = r.t >= r.t[-1] - window_s
+                a.plot(r.t[sel], r.dof(dof)[sel], label=model, **style)
+        a.set_ylabel(f"{lab}\n{dof} (m)")
+        a.grid(alpha=0.3)
+    ax[0, 0].legend(loc="upper right", fontsize=8)
+    ax[0, 0].set_title(title)
+    ax[-1, 0].set_xlabel("time (s)")
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100, format="png")
+    plt.close(fig)
+
+
+def plot_spectra(path, runs: dict, dof: str, title: str) -> None:
+    import numpy as np
+    labels = [k for k in runs if "multibody" in runs[k] and "reduced" in runs[k]]
+    if not labels:
+        return
+    fig, ax = plt.subplots(1, len(labels), figsize=(3.2 * len(labels) + 1, 3.2), squeeze=False, sharey=True)
+    for a, lab in zip(ax[0], labels):
+        for model in ("reduced", "multibody"):
+            r = runs[lab][model]
+            x = r.dof(dof) - np.mean(r.dof(dof))
+            dt = r.t[1] - r.t[0]
+            w = np.hanning(x.size)
+            f = np.fft.rfftfreq(x.size, dt)
+            a.semilogy(f, 2 * np.abs(np.fft.rfft(x * w)) / w.sum(), lw=0.7, label=model)
+        a.set_xlim(0, 2.0)
+        a.set_title(lab, fontsize=9)
+        a.set_xlabel("frequency (Hz)")
+        a.grid(alpha=0.3)
+    ax[0, 0].set_ylabel(f"{dof} amplitude (m)")
+    ax[0, 0].legend(fontsize=8)
+    fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=100, format="png")
+    plt.close(fig)
+
+
+def plot_campbell(path, campbell: dict) -> None:
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    names = {"blade_in_plane_hz": "blade in-plane", "blade_out_of_plane_hz": "blade out-of-plane",
+             "tower_side_side_hz": "tower side-side", "tower_fore_aft_hz": "tower fore-aft"}
+    for k, (key, lab) in enumerate(names.items()):
+        ax.plot(campbell["rpm"], campbell["reduced"][key], "-", color=f"C{k}", label=f"{lab} (reduced)")
+        ax.plot(campbell["multibody_rpm"], campbell["multibody"][key], "o", color=f"C{k}", mfc="none",
+                label=f"{lab} (multibody)")
+    r = max(campbell["rpm"])
+    for n in (1, 3, 6):
+        ax.plot([0, r], [0, n * r / 60], ":", color="0.5", lw=0.8)
+        ax.text(r, n * r / 60, f" {n}P", fontsize=8, va="center")
+    ax.set_xlabel("rotor speed (rpm)")
+    ax.set_ylabel("frequency (Hz)")
+    ax.set_ylim(0, 1.6)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    ax.set_title("Campbell diagram: reduced (lines) and multibody (circles)")
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)

@@ -13,7 +13,9 @@ import rerun as rr
 
 from .output import atomic_path
 
-__all__ = ["record_runs", "read_scalars", "SIGNALS"]
+__all__ = ["record_runs", "read_scalars", "SIGNALS", "validation_blueprint", "log_rotor", "ROTOR_ROOT"]
+
+ROTOR_ROOT = "rotor"
 
 SIGNALS = {
     "tip_in_plane_m": ("q1_in", "q2_in", "q3_in"),
@@ -43,14 +45,65 @@ def _log_result(rec, base: str, res) -> None:
            static=True, recording=rec)
 
 
+def log_rotor(rec, base: str, frames: dict) -> None:
+    """The multibody rotor in 3D, animated on sim_time: blade centre lines, damper masses and
+    cables (damper to tip). frames: t (n,), blades (n, 3, n_nodes, 3), dampers (n, 3, 3) or None."""
+    t = np.asarray(frames["t"])
+    if t.size == 0:
+        return
+    idx = [rr.TimeColumn("sim_time", duration=t)]
+    bl = np.asarray(frames["blades"])
+    n, nb, nn, _ = bl.shape
+    strips = [bl[k, i] for k in range(n) for i in range(nb)]
+    rr.send_columns(f"{base}/blades", indexes=idx,
+                    columns=rr.LineStrips3D.columns(strips=strips).partition([nb] * n), recording=rec)
+    rr.log(f"{base}/blades", rr.LineStrips3D.from_fields(radii=0.6, colors=[200, 200, 210]), static=True,
+           recording=rec)
+    dm = frames.get("dampers")
+    if dm is not None:
+        dm = np.asarray(dm)
+        rr.send_columns(f"{base}/dampers", indexes=idx,
+                        columns=rr.Points3D.columns(positions=dm.reshape(-1, 3)).partition([nb] * n), recording=rec)
+        rr.log(f"{base}/dampers", rr.Points3D.from_fields(radii=1.2, colors=[230, 120, 40]), static=True,
+               recording=rec)
+        if frames.get("has_cables"):
+            cab = [np.stack([dm[k, i], bl[k, i, -1]]) for k in range(n) for i in range(nb)]
+            rr.send_columns(f"{base}/cables", indexes=idx,
+                            columns=rr.LineStrips3D.columns(strips=cab).partition([nb] * n), recording=rec)
+            rr.log(f"{base}/cables", rr.LineStrips3D.from_fields(radii=0.25, colors=[60, 160, 230]), static=True,
+                   recording=rec)
+
+
+def validation_blueprint(labels, signals=("tip_in_plane_m/q1_in", "tip_out_of_plane_m/q1_out", "damper_stroke_m/d1",
+                                          "actuator_force_N/ua1", "cable_tension_N/blade1", "nacelle_m/qn_in"),
+                         report_entity: str = "report", rotor_label: str | None = None):
+    """3D rotor, per-signal time series with both models overlaid (one tab per case), and the
+    verdict table."""
+    import rerun.blueprint as rrb
+    tabs = []
+    for lab in labels:
+        views = [rrb.TimeSeriesView(name=f"{lab}: {sig.split('/')[-1]}",
+                                    contents=[f"runs/{lab}/reduced/{sig}", f"runs/{lab}/multibody/{sig}"])
+                 for sig in signals]
+        tabs.append(rrb.Grid(*views, name=lab))
+    left = [rrb.Spatial3DView(name="multibody rotor", origin=f"{ROTOR_ROOT}/{rotor_label or labels[-1]}")] if labels else []
+    left.append(rrb.TextDocumentView(name="verdict", origin=report_entity))
+    return rrb.Blueprint(rrb.Horizontal(rrb.Vertical(*left), rrb.Tabs(*tabs) if tabs else rrb.Vertical(),
+                                        column_shares=[2, 3]), collapse_panels=True)
+
+
 def record_runs(path, runs: dict, loads=None, markdown: str | None = None, blueprint=None,
-                application_id: str = "ccatmd") -> None:
-    """runs: {label: {model_name: SimulationResult}}; loads: optional LoadSet (generalized loads)."""
+                application_id: str = "ccatmd", documents: dict | None = None) -> None:
+    """runs: {label: {model_name: SimulationResult}}; loads: optional LoadSet (generalized loads);
+    documents: {entity: markdown} (e.g. the frequency comparison). A multibody result with
+    meta['frames'] is also drawn in 3D under rotor/<label>."""
     rec = rr.RecordingStream(application_id)
     with atomic_path(path) as tmp:
         rec.save(str(tmp), default_blueprint=blueprint)
         if markdown:
             rr.log("report", rr.TextDocument(markdown, media_type="text/markdown"), static=True, recording=rec)
+        for ent, md in (documents or {}).items():
+            rr.log(ent, rr.TextDocument(md, media_type="text/markdown"), static=True, recording=rec)
         if loads is not None:
             idx = [rr.TimeColumn("sim_time", duration=loads.t)]
             for name in ("q1_in", "q1_out", "qn_in", "qn_out"):
@@ -61,6 +114,8 @@ def record_runs(path, runs: dict, loads=None, markdown: str | None = None, bluep
         for label, by_model in runs.items():
             for model, res in by_model.items():
                 _log_result(rec, f"runs/{label}/{model}", res)
+                if model == "multibody" and res.meta.get("frames") is not None:
+                    log_rotor(rec, f"{ROTOR_ROOT}/{label}", res.meta["frames"])
         rec.flush()
         rec.disconnect()
 

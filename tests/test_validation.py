@@ -1,0 +1,96 @@
+"""`ccatmd validate` and its recording: checks with values and verdicts, the .rrd read back."""
+import json
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+from multibody_model import MultibodyOptions
+from validation.checks import ValidationPlan, run_validation
+from validation.cli import main
+from validation.recording import read_scalars, record_runs, validation_blueprint
+
+SHORT = ValidationPlan(duration_s=8.0, cases=("none", "ccatmd200"), constant_tension_case=None,
+                       campbell_rpm=(0.0, 12.1), multibody_campbell_rpm=(0.0, 12.1))
+MB = MultibodyOptions(spin_up_s=4.0, settle_s=4.0)
+
+
+@pytest.fixture(scope="module")
+def short_validation(nrel):
+    return run_validation(nrel, SHORT, MB, verbose=False)
+
+
+def test_every_check_has_value_reference_tolerance_and_verdict(short_validation):
+    v = short_validation
+    names = [c.name for c in v["checks"]]
+    assert len(names) == len(set(names))
+    for c in v["checks"]:
+        d = c.as_dict()
+        assert d["value"] is not None and d["tolerance"] is not None and isinstance(d["passed"], bool)
+        assert c.reason          # each tolerance carries its reason
+    for needed in ("frequency.models_agree.parked.blade_in_plane", "frequency.reduced.parked.blade_in_plane",
+                   "frequency.multibody.parked.blade_in_plane", "response.none.in_plane_std",
+                   "response.none.in_plane_correlation", "control.ccatmd200.in_plane_p2p_reduction",
+                   "stroke.ccatmd200.multibody", "cable.ccatmd200.initial_tension"):
+        assert needed in names
+    assert v["passed"] == all(c.passed for c in v["checks"])
+
+
+def test_the_1_06_hz_check_passes_for_both_models(short_validation):
+    by = {c.name: c for c in short_validation["checks"]}
+    for m in ("reduced", "multibody"):
+        c = by[f"frequency.{m}.parked.blade_in_plane"]
+        assert c.passed and abs(c.value / 1.0606 - 1) <= 0.05
+    assert by["frequency.models_agree.parked.blade_in_plane"].passed
+    # the initial cable tension is T_cab in the multibody
+    assert by["cable.ccatmd200.initial_tension"].passed
+
+
+def test_recording_holds_the_simulated_arrays_and_the_layout(short_validation, tmp_path):
+    v = short_validation
+    path = tmp_path / "v.rrd"
+    labels = list(v["runs"])
+    record_runs(path, v["runs"], loads=v["loads"], markdown="# checks", blueprint=validation_blueprint(labels))
+    sc = read_scalars(path)
+    for lab in labels:
+        for model, res in v["runs"][lab].items():
+            t, x = sc[f"/runs/{lab}/{model}/tip_in_plane_m/q1_in"]
+            np.testing.assert_allclose(t, res.t, atol=1e-9)
+            np.testing.assert_array_equal(x, res.dof("q1_in"))
+            if "d1" in res.dof_names:
+                np.testing.assert_array_equal(sc[f"/runs/{lab}/{model}/damper_stroke_m/d1"][1], res.dof("d1"))
+            if res.u.size:
+                np.testing.assert_array_equal(sc[f"/runs/{lab}/{model}/actuator_force_N/ua1"][1], res.u[0])
+    t, T = sc["/runs/ccatmd200/multibody/cable_tension_N/blade1"]
+    np.testing.assert_array_equal(T, v["runs"]["ccatmd200"]["multibody"].cable_tension[0])
+    from rerun.chunk import RrdReader
+    entities = {ch.entity_path for ch in RrdReader(str(path)).stream()}
+    for e in ("/rotor/ccatmd200/blades", "/rotor/ccatmd200/dampers", "/rotor/ccatmd200/cables", "/report",
+              "/loads/hub_wind_m_s", "/runs/none/multibody/nacelle_m/qn_in"):
+        assert e in entities, e
+    exe = shutil.which("rerun")
+    assert exe, "the rerun CLI comes with rerun-sdk"
+    r = subprocess.run([exe, "rrd", "verify", str(path)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    # the blueprint is embedded in the file
+    r = subprocess.run([exe, "rrd", "stats", str(path)], capture_output=True, text=True)
+    assert r.returncode == 0
+
+
+def test_validate_cli_writes_report_and_recording(tmp_path, capsys):
+    out = tmp_path / "val"
+    code = main(["validate", "--quick", "--duration", "10", "--out", str(out), "--json", "--quiet"])
+    d = json.loads(capsys.readouterr().out)
+    assert code == (0 if d["passed"] else 1)
+    assert (out / "report.md").is_file() and (out / "validate.rrd").is_file() and (out / "campbell.png").is_file()
+    assert d["checks"] and all({"name", "value", "reference", "tolerance", "passed"} <= set(c) for c in d["checks"])
+    assert "Checks" in (out / "report.md").read_text()
+    assert not list(out.glob(".*"))     # no temporary files left
+
+
+def test_validate_bad_duration_exits_2_and_writes_nothing(tmp_path, capsys):
+    out = tmp_path / "bad"
+    assert main(["validate", "--duration", "-5", "--out", str(out)]) == 2
+    assert "--duration" in capsys.readouterr().err
+    assert not (out / "report.md").exists()

@@ -1,0 +1,347 @@
+"""The cross-checks of `ccatmd validate`: where the reduced model agrees with the multibody model.
+
+Every check has a value, a reference, a tolerance (a named constant below with its reason) and a
+verdict. Findings (which cable model the multibody follows, the size of the effects the reduced
+model neglects) are reported beside the checks, with numbers, not verdicts.
+
+Both models are fed the same case (same loads arrays, same devices, the same LQR gain). The
+multibody run starts from its settled state after the pre-roll; the reduced model is started
+from that same state (its coordinates measured on the multibody, multibody_model/observe.py),
+so the comparison is not polluted by two different start-up transients.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field, replace
+
+import numpy as np
+
+from turbine.constants import (NREL_BLADE_DAMPING_RATIO, NREL_TOWER_FA_HZ, NREL_TOWER_SS_HZ,
+                               PAPER_BLADE_IN_PLANE_HZ, PAPER_BLADE_OUT_OF_PLANE_HZ, RPM_TO_RAD_S)
+
+__all__ = ["Check", "TOLERANCES", "run_validation", "response_metrics", "reduction_percent"]
+
+# --- tolerances: (value, one-line reason) ---------------------------------------------------
+TOLERANCES = {
+    "freq_vs_paper": (0.05, "the paper's Table 1 frequencies come from its own mode shapes; 5 % is the issue's bound"),
+    "freq_vs_nrel_tower": (0.03, "kn is tuned to NREL Table 9-1; 3 % allows the blade-tower coupling"),
+    "freq_models_in_plane": (0.01, "the 1.06 Hz check: both models must place the in-plane mode within 1 %"),
+    "freq_models_out_of_plane": (0.02, "flap: the assumed shape stiffens the reduced model; 2 % is a Rayleigh-Ritz error"),
+    "freq_models_tower": (0.01, "one Mn, kn definition shared by both models"),
+    "stiffening_points": (1.0, "centrifugal stiffening 0 -> 12.1 rpm, in percentage points"),
+    "std_in_plane": (0.05, "the issue's bound on the uncontrolled in-plane tip std"),
+    "std_out_of_plane": (0.10, "flap has no aerodynamic damping here (one-way loads); its resonant part is sensitive"),
+    "correlation": (0.98, "the issue's bound on the time-series correlation"),
+    "peak_1p": (0.10, "the 1P (gravity + shear) amplitude is quasi-static: 10 %"),
+    "mode_peak_hz": (0.01, "the in-plane spectral peak must sit within 1 % in both models"),
+    "reduction_points": (5.0, "the issue's bound on the difference of the reductions, percentage points"),
+    "stroke_margin": (1.0, "the damper stroke must stay within the limit (ratio <= 1)"),
+    "tension_constancy": (0.10, "the reduced model assumes a constant tension; +-10 % of T_cab"),
+    "initial_tension": (0.01, "the cable tension at t = 0 equals T_cab within 1 %"),
+}
+
+
+@dataclass
+class Check:
+    name: str
+    value: float
+    reference: float
+    tolerance: float
+    passed: bool
+    kind: str          # 'rel' |value/reference - 1| <= tol; 'abs' |value - reference| <= tol; 'min' value >= tol; 'max' value <= tol
+    unit: str = ""
+    reason: str = ""
+    note: str = ""
+
+    def as_dict(self):
+        d = asdict(self)
+        for k in ("value", "reference", "tolerance"):
+            v = d[k]
+            d[k] = None if v is None or (isinstance(v, float) and not math.isfinite(v)) else float(v)
+        return d
+
+
+def _rel(name, value, ref, tol_key, unit="", note=""):
+    tol, why = TOLERANCES[tol_key]
+    ok = bool(np.isfinite(value) and abs(value / ref - 1.0) <= tol)
+    return Check(name, float(value), float(ref), tol, ok, "rel", unit, why, note)
+
+
+def _abs(name, value, ref, tol_key, unit="", note=""):
+    tol, why = TOLERANCES[tol_key]
+    ok = bool(np.isfinite(value) and abs(value - ref) <= tol)
+    return Check(name, float(value), float(ref), tol, ok, "abs", unit, why, note)
+
+
+def _min(name, value, tol_key, unit="", note="", ref=None):
+    tol, why = TOLERANCES[tol_key]
+    ok = bool(np.isfinite(value) and value >= tol)
+    return Check(name, float(value), float(tol if ref is None else ref), tol, ok, "min", unit, why, note)
+
+
+def _max(name, value, tol_key, unit="", note="", ref=None):
+    tol, why = TOLERANCES[tol_key]
+    ok = bool(np.isfinite(value) and value <= tol)
+    return Check(name, float(value), float(tol if ref is None else ref), tol, ok, "max", unit, why, note)
+
+
+# --- metrics --------------------------------------------------------------------------------
+def _spectrum(x, dt):
+    x = np.asarray(x, float) - np.mean(x)
+    n = x.size
+    w = np.hanning(n)
+    X = np.fft.rfft(x * w)
+    f = np.fft.rfftfreq(n, dt)
+    amp = 2 * np.abs(X) / np.sum(w)          # single-sided amplitude of a sinusoid
+    return f, amp
+
+
+def response_metrics(res, rpm: float, blade: int = 1) -> dict:
+    """Statistics of blade `blade`'s tip (in- and out-of-plane): std, peak, p2p, mean, the 1P
+    amplitude and the in-plane spectral peak frequency (0.8-1.4 Hz), high-frequency std (> 2 Hz)."""
+    dt = float(res.t[1] - res.t[0])
+    out = {}
+    f1p = rpm * RPM_TO_RAD_S / (2 * np.pi)
+    for key, name in (("in_plane", f"q{blade}_in"), ("out_of_plane", f"q{blade}_out")):
+        x = res.dof(name)
+        f, a = _spectrum(x, dt)
+        k1 = np.argmin(np.abs(f - f1p))
+        band = (f > 0.8) & (f < 1.4) if key == "in_plane" else (f > 0.55) & (f < 0.95)
+        pk = f[band][np.argmax(a[band])]
+        X = np.fft.rfft(x - x.mean())
+        hi = np.fft.irfft(X * (np.fft.rfftfreq(x.size, dt) > 2.0), x.size)
+        out[key] = {"std": float(np.std(x)), "peak": float(np.max(np.abs(x))), "p2p": float(np.ptp(x)),
+                    "mean": float(np.mean(x)), "amp_1p": float(np.max(a[max(k1 - 2, 0):k1 + 3])),
+                    "mode_peak_hz": float(pk), "std_above_2hz": float(np.std(hi))}
+    return out
+
+
+def reduction_percent(controlled: dict, uncontrolled: dict, stat: str) -> float:
+    return 100.0 * (1.0 - controlled["in_plane"][stat] / uncontrolled["in_plane"][stat])
+
+
+def _corr(a, b):
+    a = a - a.mean()
+    b = b - b.mean()
+    return float(np.dot(a, b) / math.sqrt(np.dot(a, a) * np.dot(b, b)))
+
+
+# --- the run --------------------------------------------------------------------------------
+@dataclass
+class ValidationPlan:
+    duration_s: float = 600.0
+    cases: tuple = ("none", "tmd", "atmd", "ccatmd100", "ccatmd200")
+    constant_tension_case: str | None = "ccatmd200"
+    campbell_rpm: tuple = (0.0, 5.0, 10.0, 12.1, 15.0)
+    multibody_campbell_rpm: tuple = (0.0, 6.0, 12.1, 15.0)
+    seed: int = 1
+    wind_m_s: float = 12.0
+    ti: float = 0.10
+    rpm: float = 12.1
+
+    @classmethod
+    def quick(cls):
+        return cls(duration_s=60.0, cases=("none", "tmd", "ccatmd200"), constant_tension_case=None,
+                   campbell_rpm=(0.0, 6.0, 12.1, 15.0), multibody_campbell_rpm=(0.0, 12.1))
+
+
+def _case_options(label: str, plan: ValidationPlan, cable: str):
+    from validation.runs import RunOptions
+    dev, tension = ("ccatmd", float(label[6:]) * 1e3) if label.startswith("ccatmd") else (label, 0.0)
+    return RunOptions(device=dev, tension_n=tension or 100e3, wind_m_s=plan.wind_m_s, ti=plan.ti, seed=plan.seed,
+                      duration_s=plan.duration_s, rpm=plan.rpm, cable=cable)
+
+
+def _log(msg, verbose):
+    if verbose:
+        import sys
+        print(f"ccatmd validate: {msg}", file=sys.stderr, flush=True)
+
+
+def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool = True) -> dict:
+    """Run both models on the plan's cases and evaluate every check. Returns a dict with
+    'checks', 'findings', 'frequencies', 'campbell', 'metrics', 'runs' (results), 'loads'."""
+    from multibody_model import MultibodyOptions
+    from multibody_model import simulate as mb_sim
+    from multibody_model.frequencies import natural_frequencies as mb_freq
+    from reduced_model import natural_frequencies as red_freq_of
+    from reduced_model import simulate as red_sim
+    from reduced_model import system_for
+    from turbine.case import Case
+    from turbine.devices import make_devices
+    from turbine.loads import make_loads
+    from validation.runs import build_case
+
+    mbo = mb_options or MultibodyOptions()
+    t_start = time.perf_counter()
+    checks: list[Check] = []
+    findings: list[dict] = []
+
+    # ---- frequencies and Campbell table ---------------------------------------------------
+    _log("frequencies", verbose)
+
+    def red_freq(rpm):
+        return red_freq_of(system_for(Case(turbine, make_devices("none", turbine), rpm=rpm)))
+    freqs = {"reduced": {"parked": red_freq(0.0), "rotating": red_freq(plan.rpm)}}
+    freqs["multibody"] = {"parked": mb_freq(turbine, 0.0, mbo), "rotating": mb_freq(turbine, plan.rpm, mbo)}
+    keys = ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz", "tower_fore_aft_hz")
+    refs = {"blade_in_plane_hz": (PAPER_BLADE_IN_PLANE_HZ, "freq_vs_paper"),
+            "blade_out_of_plane_hz": (PAPER_BLADE_OUT_OF_PLANE_HZ, "freq_vs_paper"),
+            "tower_side_side_hz": (NREL_TOWER_SS_HZ, "freq_vs_nrel_tower"),
+            "tower_fore_aft_hz": (NREL_TOWER_FA_HZ, "freq_vs_nrel_tower")}
+    for model in ("reduced", "multibody"):
+        for state in ("parked", "rotating"):
+            for k in keys:
+                if state == "rotating" and k == "blade_out_of_plane_hz":
+                    continue   # the paper's 0.6767 Hz is the parked flap frequency; rotation adds ~7 %
+                ref, tk = refs[k]
+                src = "paper Table 1" if k.startswith("blade") else "NREL Table 9-1"
+                checks.append(_rel(f"frequency.{model}.{state}.{k[:-3]}", freqs[model][state][k], ref, tk, "Hz",
+                                   f"vs {src}"))
+    for state in ("parked", "rotating"):
+        for k, tk in (("blade_in_plane_hz", "freq_models_in_plane"), ("blade_out_of_plane_hz", "freq_models_out_of_plane"),
+                      ("tower_side_side_hz", "freq_models_tower"), ("tower_fore_aft_hz", "freq_models_tower")):
+            checks.append(_rel(f"frequency.models_agree.{state}.{k[:-3]}", freqs["reduced"][state][k],
+                               freqs["multibody"][state][k], tk, "Hz", "reduced (value) vs multibody (reference)"))
+    for k in ("blade_in_plane_hz", "blade_out_of_plane_hz"):
+        ch = {m: 100 * (freqs[m]["rotating"][k] / freqs[m]["parked"][k] - 1) for m in freqs}
+        checks.append(_abs(f"frequency.stiffening_0_to_{plan.rpm:g}rpm.{k[:-3]}", ch["reduced"], ch["multibody"],
+                           "stiffening_points", "%", "reduced (value) vs multibody (reference)"))
+    campbell = {"rpm": list(plan.campbell_rpm), "reduced": {k: [] for k in keys},
+                "multibody_rpm": list(plan.multibody_campbell_rpm), "multibody": {k: [] for k in keys}}
+    for rpm in plan.campbell_rpm:
+        f = red_freq(rpm)
+        for k in keys:
+            campbell["reduced"][k].append(f[k])
+    for rpm in plan.multibody_campbell_rpm:
+        f = freqs["multibody"]["parked"] if rpm == 0 else (
+            freqs["multibody"]["rotating"] if rpm == plan.rpm else mb_freq(turbine, rpm, mbo))
+        for k in keys:
+            campbell["multibody"][k].append(f[k])
+
+    # ---- responses under identical loads ------------------------------------------------------
+    _log(f"loads: {plan.wind_m_s:g} m/s, TI {plan.ti:g}, seed {plan.seed}, {plan.duration_s:g} s", verbose)
+    loads = make_loads(turbine, plan.wind_m_s, plan.ti, plan.seed, plan.duration_s, 0.01, plan.rpm)
+    runs: dict = {}
+    metrics: dict = {}
+    for label in plan.cases:
+        case, _, info = build_case(turbine, _case_options(label, plan, "consistent"), loads=loads)
+        _log(f"{label}: multibody ({plan.duration_s:g} s)", verbose)
+        mb = mb_sim(case, replace(mbo, progress=verbose))
+        runs[label] = {"multibody": mb}
+        if mb.failed:
+            checks.append(Check(f"run.{label}.multibody_completes", 0.0, 1.0, 1.0, False, "min", "", "a run must complete",
+                                mb.message))
+            continue
+        q0, v0 = mb.q[:, 0], mb.qd[:, 0]
+        cables = ("paper", "consistent") if label.startswith("ccatmd") else ("consistent",)
+        for cab in cables:
+            rc = replace(case, cable_model=cab)
+            rr_ = red_sim(rc, q0=q0, v0=v0)
+            runs[label]["reduced" if cab == "consistent" else "reduced_paper_cable"] = rr_
+        if label == plan.constant_tension_case:
+            _log(f"{label}: multibody with a constant-tension cable", verbose)
+            runs[label]["multibody_constant_tension"] = mb_sim(case, replace(mbo, cable="constant_tension", progress=verbose))
+        metrics[label] = {m: response_metrics(r, plan.rpm) for m, r in runs[label].items() if not r.failed}
+        metrics[label]["_controller"] = info.get("design", "")
+        red, m_ = runs[label]["reduced"], mb
+        Mr, Mm = metrics[label]["reduced"], metrics[label]["multibody"]
+        pre = f"response.{label}"
+        checks.append(_rel(f"{pre}.in_plane_std", Mr["in_plane"]["std"], Mm["in_plane"]["std"], "std_in_plane", "m",
+                           "reduced (value) vs multibody (reference), blade 1"))
+        checks.append(_min(f"{pre}.in_plane_correlation", _corr(red.dof("q1_in"), m_.dof("q1_in")), "correlation", "-",
+                           "blade 1 in-plane tip, reduced vs multibody", ref=1.0))
+        checks.append(_rel(f"{pre}.out_of_plane_std", Mr["out_of_plane"]["std"], Mm["out_of_plane"]["std"],
+                           "std_out_of_plane", "m"))
+        checks.append(_rel(f"{pre}.in_plane_1p_amplitude", Mr["in_plane"]["amp_1p"], Mm["in_plane"]["amp_1p"],
+                           "peak_1p", "m"))
+        checks.append(_rel(f"{pre}.in_plane_mode_peak", Mr["in_plane"]["mode_peak_hz"], Mm["in_plane"]["mode_peak_hz"],
+                           "mode_peak_hz", "Hz"))
+        metrics[label]["correlation"] = {"in_plane": _corr(red.dof("q1_in"), m_.dof("q1_in")),
+                                         "out_of_plane": _corr(red.dof("q1_out"), m_.dof("q1_out"))}
+        if case.devices.has_dampers:
+            for model, r in (("reduced", red), ("multibody", m_)):
+                lim = case.devices.blade[0].stroke_limit_m
+                stroke = max(float(np.max(np.abs(r.dof(n)))) for n in ("d1", "d2", "d3"))
+                checks.append(_max(f"stroke.{label}.{model}", stroke / lim, "stroke_margin", "-",
+                                   f"max |d| = {stroke:.2f} m over the +-{lim:g} m limit"
+                                   + (f"; end-stop hits {r.meta.get('stop_hits')}" if model == "multibody" else "")))
+                metrics[label][model]["stroke_max_m"] = stroke
+                metrics[label][model]["force_max_N"] = float(np.max(np.abs(r.u[:3]))) if r.u.size else 0.0
+        if case.devices.has_cables:
+            T = case.devices.blade[0].cable_tension_n
+            ten = m_.cable_tension
+            checks.append(_abs(f"cable.{label}.initial_tension", float(np.max(np.abs(ten[:, 0] / T - 1))), 0.0,
+                               "initial_tension", "-", "multibody, max over blades of |T(0)/T_cab - 1|"))
+            checks.append(_max(f"cable.{label}.tension_constancy", float(np.max(np.abs(ten / T - 1))), "tension_constancy",
+                               "-", f"multibody steel cable: tension {ten.min() / 1e3:.0f}..{ten.max() / 1e3:.0f} kN "
+                                    f"for T_cab = {T / 1e3:.0f} kN (the reduced model keeps it constant)"))
+            metrics[label]["multibody"]["tension_min_N"] = float(ten.min())
+            metrics[label]["multibody"]["tension_max_N"] = float(ten.max())
+            if "preload_only_tension_N" in m_.meta:
+                t_naive = float(np.mean(m_.meta["preload_only_tension_N"]))
+                dl = float(np.mean(m_.meta["cable_shortening_m"]))
+                findings.append({"name": f"cable.{label}.reference_length_calibration",
+                                 "value": t_naive, "unit": "N",
+                                 "text": f"a cable cut to l - T/k on the undeformed, parked blade would carry "
+                                         f"{t_naive / 1e3:.0f} kN instead of {T / 1e3:.0f} kN at t = 0 "
+                                         f"({'slack' if t_naive <= 0 else 'under-tensioned'}; its reference length "
+                                         f"had to be shortened by {1e3 * dl:.1f} mm): the cable "
+                                         f"compresses the outer blade and the flapwise bending under the thrust "
+                                         f"brings the tip towards the damper. The multibody cable is calibrated to "
+                                         f"T_cab at t = 0"})
+            # which reduced cable model does the multibody follow?
+            rp = runs[label]["reduced_paper_cable"]
+            err = {}
+            for nm, r in (("paper", rp), ("consistent", red)):
+                e_std = abs(response_metrics(r, plan.rpm)["in_plane"]["std"] / Mm["in_plane"]["std"] - 1)
+                err[nm] = {"std_error": e_std, "correlation": _corr(r.dof("q1_in"), m_.dof("q1_in")),
+                           "p2p": response_metrics(r, plan.rpm)["in_plane"]["p2p"]}
+            closer = min(err, key=lambda k: (err[k]["std_error"] - err[k]["correlation"]))
+            findings.append({"name": f"cable.{label}.which_reduced_cable_model", "value": closer,
+                             "detail": err, "text": f"the multibody CCATMD ({T / 1e3:.0f} kN) in-plane response is "
+                             f"closer to the reduced model with the {closer} cable forces (std error paper "
+                             f"{100 * err['paper']['std_error']:.1f} %, consistent {100 * err['consistent']['std_error']:.1f} %; "
+                             f"correlation paper {err['paper']['correlation']:.3f}, consistent "
+                             f"{err['consistent']['correlation']:.3f})"})
+        if "multibody_constant_tension" in runs[label] and not runs[label]["multibody_constant_tension"].failed:
+            mc = metrics[label]["multibody_constant_tension"]
+            findings.append({"name": f"cable.{label}.elasticity", "value": mc["in_plane"]["std"] / Mm["in_plane"]["std"] - 1,
+                             "unit": "-", "text": f"constant-tension cable vs steel cable (multibody): in-plane std "
+                             f"{mc['in_plane']['std']:.3f} vs {Mm['in_plane']['std']:.3f} m; the steel cable's tension "
+                             f"varies {ten.min() / 1e3:.0f}..{ten.max() / 1e3:.0f} kN"})
+        findings.append({"name": f"higher_modes.{label}", "value": Mm["in_plane"]["std_above_2hz"], "unit": "m",
+                         "text": f"in-plane tip std above 2 Hz: multibody {Mm['in_plane']['std_above_2hz'] * 1e3:.1f} mm, "
+                                 f"reduced {Mr['in_plane']['std_above_2hz'] * 1e3:.1f} mm (the reduced model has one mode "
+                                 f"per direction)"})
+
+    # ---- control effectiveness ----------------------------------------------------------------
+    if "none" in metrics:
+        for label in metrics:
+            if label == "none":
+                continue
+            for stat in ("p2p", "std"):
+                r_red = reduction_percent(metrics[label]["reduced"], metrics["none"]["reduced"], stat)
+                r_mb = reduction_percent(metrics[label]["multibody"], metrics["none"]["multibody"], stat)
+                metrics[label].setdefault("reduction_percent", {})[stat] = {"reduced": r_red, "multibody": r_mb}
+                checks.append(_abs(f"control.{label}.in_plane_{stat}_reduction", r_red, r_mb, "reduction_points", "%",
+                                   "reduced (value) vs multibody (reference), vs uncontrolled in the same model"))
+                if label.startswith("ccatmd") and "reduced_paper_cable" in metrics[label]:
+                    rp = reduction_percent(metrics[label]["reduced_paper_cable"], metrics["none"]["reduced"], stat)
+                    metrics[label]["reduction_percent"][stat]["reduced_paper_cable"] = rp
+
+    # ---- explanation of a frequency gap --------------------------------------------------------
+    fr, fm = freqs["reduced"]["rotating"]["blade_in_plane_hz"], freqs["multibody"]["rotating"]["blade_in_plane_hz"]
+    bw = 2 * NREL_BLADE_DAMPING_RATIO * fm
+    findings.append({"name": "frequency_gap_vs_bandwidth", "value": fr - fm, "unit": "Hz",
+                     "text": f"in-plane mode at {plan.rpm:g} rpm: reduced {fr:.4f} Hz, multibody {fm:.4f} Hz "
+                             f"(difference {1e3 * (fr - fm):.1f} mHz, {100 * (fr / fm - 1):.2f} %); the half-power "
+                             f"bandwidth at the structural damping ratio {100 * NREL_BLADE_DAMPING_RATIO:.3f} % is "
+                             f"{1e3 * bw:.1f} mHz, so lightly damped resonant responses of the two models drift out "
+                             f"of phase: the reduced model's assumed mode shape (paper Eq. 49) makes it stiffer than "
+                             f"the beam"})
+    passed = all(c.passed for c in checks)
+    return dict(checks=checks, findings=findings, frequencies=freqs, campbell=campbell, metrics=metrics,
+                runs=runs, loads=loads, passed=passed, wall_s=time.perf_counter() - t_start,
+                plan=asdict(plan), n_elements=mbo.n_elements)

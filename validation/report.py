@@ -1,0 +1,102 @@
+"""report.md beside a recording: the check table, findings, frequencies, responses, versions."""
+from __future__ import annotations
+
+import platform
+
+__all__ = ["versions", "check_table", "validation_markdown"]
+
+
+def versions() -> dict:
+    import control
+    import exudyn
+    import numpy
+    import rerun
+    import scipy
+    try:
+        from importlib.metadata import version
+        ccatmd = version("ccatmd")
+    except Exception:  # not installed as a distribution
+        ccatmd = "source"
+    return {"ccatmd": ccatmd, "python": platform.python_version(), "numpy": numpy.__version__,
+            "scipy": scipy.__version__, "control": control.__version__, "exudyn": exudyn.__version__,
+            "rerun-sdk": rerun.__version__}
+
+
+def _fmt(v):
+    if v is None:
+        return "-"
+    if isinstance(v, str):
+        return v
+    a = abs(v)
+    return f"{v:.4g}" if a == 0 or 1e-3 <= a < 1e5 else f"{v:.3e}"
+
+
+def check_table(checks) -> str:
+    rows = ["| check | value | reference | tolerance | verdict | note |", "|---|---|---|---|---|---|"]
+    for c in checks:
+        d = c if isinstance(c, dict) else c.as_dict()
+        tol = {"rel": f"±{100 * d['tolerance']:g} %", "abs": f"±{d['tolerance']:g}",
+               "min": f"≥ {d['tolerance']:g}", "max": f"≤ {d['tolerance']:g}"}[d["kind"]]
+        rows.append(f"| `{d['name']}` | {_fmt(d['value'])} {d['unit']} | {_fmt(d['reference'])} | {tol} | "
+                    f"{'pass' if d['passed'] else '**FAIL**'} | {d['note']} |")
+    return "\n".join(rows)
+
+
+def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None) -> str:
+    checks = v["checks"]
+    n_fail = sum(not c.passed for c in checks)
+    out = [f"# ccatmd validate: reduced model vs multibody model", "",
+           f"**{len(checks) - n_fail} of {len(checks)} checks pass** "
+           f"({'all passed' if n_fail == 0 else f'{n_fail} failed'}). Wind {v['plan']['wind_m_s']:g} m/s, "
+           f"TI {100 * v['plan']['ti']:g} %, seed {seed}, {v['plan']['duration_s']:g} s per run, "
+           f"{v['plan']['rpm']:g} rpm, multibody {v['n_elements']} elements per blade. "
+           f"Wall time {v['wall_s']:.0f} s.", ""]
+    if recording:
+        out += [f"Recording: `{recording}` (open with `ccatmd view {recording}`).", ""]
+    out += ["## Findings", ""]
+    for f in v["findings"]:
+        out.append(f"- **{f['name']}**: {f['text']}")
+    out += ["", "## Checks", "", "Each tolerance has its reason in `validation/checks.py` (TOLERANCES).", "",
+            check_table(checks), "", "## Frequencies (Hz)", "",
+            "| mode | reduced parked | multibody parked | reduced rotating | multibody rotating |", "|---|---|---|---|---|"]
+    fr = v["frequencies"]
+    for k in ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz", "tower_fore_aft_hz"):
+        out.append(f"| {k[:-3]} | {fr['reduced']['parked'][k]:.4f} | {fr['multibody']['parked'][k]:.4f} | "
+                   f"{fr['reduced']['rotating'][k]:.4f} | {fr['multibody']['rotating'][k]:.4f} |")
+    out += ["", "Reduced: eigenvalues parked, Floquet exponents rotating. Multibody: Exudyn eigenvalues parked, "
+            "free decay rotating. Blade values are the mean of the three blade modes.", "",
+            "### Campbell table (Hz)", "", "| rpm | model | in-plane | out-of-plane | tower s-s | tower f-a |",
+            "|---|---|---|---|---|---|"]
+    cb = v["campbell"]
+    for model, rpms in (("reduced", cb["rpm"]), ("multibody", cb["multibody_rpm"])):
+        for j, r in enumerate(rpms):
+            vals = [cb[model][k][j] for k in ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz",
+                                              "tower_fore_aft_hz")]
+            out.append(f"| {r:g} | {model} | " + " | ".join(f"{x:.4f}" for x in vals) + " |")
+    out += ["", "## Responses (blade 1 tip)", "",
+            "| case | model | in-plane std (m) | in-plane p2p (m) | in-plane peak (m) | out-of-plane std (m) | "
+            "stroke max (m) | force max (kN) | corr. with multibody |", "|---|---|---|---|---|---|---|---|---|"]
+    for label, m in v["metrics"].items():
+        for model, s in m.items():
+            if model.startswith("_") or model in ("correlation", "reduction_percent"):
+                continue
+            corr = ""
+            if model != "multibody" and label in v["runs"] and model in v["runs"][label]:
+                import numpy as np
+                a, b = v["runs"][label][model].dof("q1_in"), v["runs"][label]["multibody"].dof("q1_in")
+                corr = f"{np.corrcoef(a, b)[0, 1]:.3f}"
+            out.append(f"| {label} | {model} | {s['in_plane']['std']:.3f} | {s['in_plane']['p2p']:.3f} | "
+                       f"{s['in_plane']['peak']:.3f} | {s['out_of_plane']['std']:.3f} | "
+                       f"{_fmt(s.get('stroke_max_m'))} | {_fmt(s.get('force_max_N', 0) / 1e3) if 'force_max_N' in s else '-'} | {corr} |")
+    out += ["", "### Reductions vs uncontrolled, in-plane (%)", "", "| case | stat | reduced | multibody | reduced, paper cable |",
+            "|---|---|---|---|---|"]
+    for label, m in v["metrics"].items():
+        for stat, r in m.get("reduction_percent", {}).items():
+            out.append(f"| {label} | {stat} | {r['reduced']:.1f} | {r['multibody']:.1f} | "
+                       f"{_fmt(r.get('reduced_paper_cable'))} |")
+    if figures:
+        out += ["", "## Figures", ""]
+        for cap, path in figures.items():
+            out.append(f"![{cap}]({path})")
+    out += ["", "## Versions", ""] + [f"- {k} {v_}" for k, v_ in versions().items()]
+    return "\n".join(out) + "\n"
