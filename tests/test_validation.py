@@ -94,3 +94,20 @@ def test_validate_bad_duration_exits_2_and_writes_nothing(tmp_path, capsys):
     assert main(["validate", "--duration", "-5", "--out", str(out)]) == 2
     assert "--duration" in capsys.readouterr().err
     assert not (out / "report.md").exists()
+
+
+def test_paper_command_writes_the_side_by_side_table(tmp_path, capsys):
+    out = tmp_path / "paper"
+    code = main(["paper", "--seeds", "2", "--duration", "20", "--no-multibody", "--out", str(out), "--json", "--quiet"])
+    assert code == 0
+    d = json.loads(capsys.readouterr().out)
+    cases = {c["case"]: c for c in d["cases"]}
+    assert set(cases) == {"12_tmd", "12_atmd", "12_ccatmd100", "12_ccatmd200", "18_tmd", "18_atmd", "18_ccatmd200"}
+    c = cases["12_ccatmd200"]
+    assert c["paper"]["p2p_reduction_pct"] == 41.0            # MODEL.md §8
+    s = c["ours"]["reduced_paper_cable"]["p2p_reduction_pct"]
+    assert s["n"] == 2 and np.isfinite(s["mean"]) and np.isfinite(s["std"])
+    assert (out / "report.md").is_file() and (out / "paper.rrd").is_file()
+    assert list(out.glob("paper_12ms_*.png"))
+    # TI 30 % dips below cut-in at a few samples; the share is reported, not hidden
+    assert all(0.0 <= v < 0.05 for v in d["clipped_fraction"].values())

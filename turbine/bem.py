@@ -63,6 +63,12 @@ def buhl_axial_induction(ct_local, F):
 HIGH_THRUST_CORRECTIONS = ("spera", "buhl")
 
 
+ACCEPT_TOL = 1e-3
+"""After max_iter, an induction still creeping by less than this per iteration is accepted: it
+happens only at the outermost stations at very high tip-speed ratio (turbulent wind near cut-in
+on a rotor spinning at rated speed), where a -> 1 (turbulent-wake state) and BEM is at its limit."""
+
+
 def solve_bem(aero: RotorAero, wind_m_s, omega_rad_s: float, pitch_rad: float = 0.0,
               v_out=0.0, v_in=0.0, tip_loss: bool = True, relax: float = 0.5,
               correction: str = "spera",
@@ -112,10 +118,12 @@ def solve_bem(aero: RotorAero, wind_m_s, omega_rad_s: float, pitch_rad: float = 
         if np.all(np.isfinite(a)) and max(da.max(initial=0), dap.max(initial=0)) < tol:
             break
     else:
-        bad = np.unravel_index(np.argmax(np.maximum(da, dap)), da.shape)
-        k = bad[-1]
-        raise SolverError(f"BEM did not converge in {max_iter} iterations at station {k + 1} "
-                          f"(r = {r[k]:.2f} m, wind {U[bad]:.2f} m/s): |da| = {da[bad]:.2e}")
+        worst = max(da.max(initial=0), dap.max(initial=0))
+        if not (np.all(np.isfinite(a)) and worst < ACCEPT_TOL):
+            bad = np.unravel_index(np.argmax(np.maximum(da, dap)), da.shape)
+            k = bad[-1]
+            raise SolverError(f"BEM did not converge in {max_iter} iterations at station {k + 1} "
+                              f"(r = {r[k]:.2f} m, wind {U[bad]:.2f} m/s): |da| = {da[bad]:.2e}")
     phi = np.arctan2((1.0 - a) * U, (1.0 + ap) * wr)
     alpha = phi - theta
     cl, cd = aero.coefficients(alpha)

@@ -75,8 +75,13 @@ def _bem_table(aero, u_lo, u_hi, omega, pitch_rad, du=0.02):
 def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float = 600.0,
                dt_s: float = 0.01, rpm: float = 12.1, pitch_deg: float | None = None,
                field_: WindField | None = None, n_grid: int = 11, shear_exponent: float = 0.2,
-               allow_beyond_cut_out: bool = False, azimuth0_rad: float = 0.0) -> LoadSet:
-    """Turbulent loads on the time grid 0, dt, ..., duration (or from a given wind field)."""
+               allow_beyond_cut_out: bool = False, azimuth0_rad: float = 0.0,
+               min_wind_m_s: float | None = None) -> LoadSet:
+    """Turbulent loads on the time grid 0, dt, ..., duration (or from a given wind field).
+
+    A Gaussian field at high TI can reach wind <= 0 at a station, where BEM has no meaning: that
+    is an error unless min_wind_m_s is given, then the sampled wind is clipped to it and the
+    clipped fraction of samples is reported in meta['clipped_fraction']."""
     t_wall = time.perf_counter()
     check_range("wind", wind_m_s, 0.0, None, "m/s", lo_open=True)
     if not allow_beyond_cut_out:
@@ -97,6 +102,11 @@ def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float
                                   shear_exponent=shear_exponent)
     t_field = time.perf_counter() - t_wall
     wind = rotational_sample(field_, aero.r_m, t, omega, azimuth0_rad)
+    clipped = 0.0
+    if min_wind_m_s is not None and np.min(wind) < min_wind_m_s:
+        check_range("min_wind", min_wind_m_s, 0.0, None, "m/s", lo_open=True)
+        clipped = float(np.mean(wind < min_wind_m_s))
+        wind = np.maximum(wind, min_wind_m_s)
     if np.min(wind) <= 0:
         raise ModelInputError(f"turbulent wind reaches {np.min(wind):.2f} m/s <= 0 at a station: "
                               f"ti = {ti:g} is too high for wind = {wind_m_s:g} m/s")
@@ -123,7 +133,7 @@ def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float
     hub_t = np.interp(t, field_.t_s, hub)
     meta = dict(wind_m_s=wind_m_s, ti=ti, seed=seed, field=field_.source, n_grid=n_grid,
                 shear_exponent=shear_exponent, field_wall_s=t_field,
-                wall_s=time.perf_counter() - t_wall, cut_in_m_s=NREL_CUT_IN_WIND_M_S)
+                wall_s=time.perf_counter() - t_wall, cut_in_m_s=NREL_CUT_IN_WIND_M_S, clipped_fraction=clipped)
     return LoadSet(t, x, wind, pN, pT, gen, hub_t, rpm, pitch, meta)
 
 

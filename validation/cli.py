@@ -334,7 +334,7 @@ def _cmd_validate(args) -> tuple[int, dict]:
     labels = [k for k in v["runs"] if "multibody" in v["runs"][k] and not v["runs"][k]["multibody"].failed]
     freq_md = "\n".join(md.split("## Frequencies (Hz)")[1].split("## Responses")[0].splitlines())
     record_runs(rrd, v["runs"], loads=v["loads"], markdown="# Checks\n\n" + check_table(v["checks"]),
-                blueprint=validation_blueprint(labels), documents={"frequencies": "# Frequencies (Hz)\n" + freq_md,
+                blueprint=validation_blueprint(labels, runs=v["runs"]), documents={"frequencies": "# Frequencies (Hz)\n" + freq_md,
                                                                    "report_full": md})
     atomic_write_text(out_dir / "report.md", md)
     result = {"passed": v["passed"], "checks": [c.as_dict() for c in v["checks"]],
@@ -360,6 +360,46 @@ def _print_validate(out):
         print(f"  * {f['name']}: {f['text']}")
     print(f"{out['n_checks'] - out['n_failed']} of {out['n_checks']} checks pass; report {out['report']}, "
           f"recording {out['rrd']}")
+
+
+def _cmd_paper(args) -> tuple[int, dict]:
+    from validation.output import atomic_write_text
+    from validation.paper import paper_markdown, run_paper
+    from validation.plots import plot_comparison
+    from validation.recording import record_runs, validation_blueprint
+    out_dir = _out_dir(args)
+    tb = _turbine(args)
+    seeds = int(check_range("--seeds", args.seeds, 1, 50))
+    dur = check_range("--duration", args.duration, 10.0, 3600.0, "s")
+    pitch = None if str(args.pitch).lower() == "schedule" else check_range("--pitch", float(args.pitch), -10, 90, "deg")
+    p = run_paper(tb, seeds, dur, multibody=not args.no_multibody, pitch_deg=pitch, mb_options=_mb_options(args),
+                  verbose=not args.quiet)
+    figs = {}
+    for wind in (12, 18):
+        sub = {k: v for k, v in p["runs"].items() if k.startswith(f"{wind}_")}
+        for dof, what in (("q1_in", "in-plane tip"), ("q1_out", "out-of-plane tip"), ("d1", "damper stroke")):
+            name = f"paper_{wind}ms_{dof}.png"
+            plot_comparison(out_dir / name, sub, dof, f"{wind} m/s: blade 1 {what} (last 100 s)",
+                            models=("reduced_paper_cable", "reduced", "multibody"))
+            figs[f"{wind} m/s {what}"] = name
+    rrd = out_dir / "paper.rrd"
+    labels = [k for k in p["runs"] if "multibody" in p["runs"][k]]
+    record_runs(rrd, p["runs"], loads=p["loads"], blueprint=validation_blueprint(labels or list(p["runs"]), runs=p["runs"],
+                                                rotor_label=(labels or [None])[-1]),
+                markdown=None)
+    md = paper_markdown(p, figs, rrd.name)
+    atomic_write_text(out_dir / "report.md", md)
+    return EXIT_OK, {"cases": p["cases"], "seeds": seeds, "clipped_fraction": p["clipped_fraction"], "duration_s": dur, "multibody": not args.no_multibody,
+                     "pitch_deg": pitch, "wall_s": p["wall_s"], "report": str(out_dir / "report.md"), "rrd": str(rrd)}
+
+
+def _print_paper(out):
+    for row in out["cases"]:
+        ours = row["ours"].get("reduced_paper_cable", {}).get("p2p_reduction_pct")
+        paper = row["paper"].get("p2p_reduction_pct")
+        print(f"  {row['case']:14s} p2p reduction: paper {paper if paper is not None else '-'}, "
+              f"ours (reduced, paper cable) {ours['mean']:.1f} ± {ours['std']:.1f}" if ours else f"  {row['case']}")
+    print(f"report {out['report']}, recording {out['rrd']}")
 
 
 def _cmd_view(args) -> tuple[int, dict]:
@@ -465,6 +505,16 @@ def _build_parser() -> argparse.ArgumentParser:
     va.add_argument("--out", default="ccatmd-validate", metavar="DIR", help="folder for report.md, validate.rrd, figures")
     va.add_argument("--quiet", action="store_true", help="no progress on stderr")
     COMMANDS["validate"] = (_cmd_validate, _print_validate)
+    pa = sub.add_parser("paper", help="the paper's case table on both models, ours beside theirs")
+    _common(pa)
+    _mb_args(pa)
+    pa.add_argument("--seeds", type=int, default=3, help="turbulence seeds for the reduced model")
+    pa.add_argument("--duration", type=float, default=600.0, help="simulated time per run [s]")
+    pa.add_argument("--pitch", default="0", help="fixed pitch [deg] (default 0: the paper's load level) or 'schedule'")
+    pa.add_argument("--no-multibody", action="store_true", help="reduced model only")
+    pa.add_argument("--out", default="ccatmd-paper", metavar="DIR")
+    pa.add_argument("--quiet", action="store_true")
+    COMMANDS["paper"] = (_cmd_paper, _print_paper)
     vw = sub.add_parser("view", help="open a recording in the Rerun viewer")
     vw.add_argument("file", metavar="FILE.rrd")
     vw.add_argument("--web", action="store_true", help="serve the web viewer on 127.0.0.1")

@@ -29,16 +29,18 @@ def plot_loads(path, t, in_plane, out_of_plane, title: str, window_s: float | No
     plt.close(fig)
 
 
-def plot_comparison(path, runs: dict, dof: str, title: str, window_s: float = 100.0) -> None:
-    """One panel per case: `dof` of both models over the last window_s seconds."""
-    labels = [k for k in runs if "multibody" in runs[k] and "reduced" in runs[k]]
+def plot_comparison(path, runs: dict, dof: str, title: str, window_s: float = 100.0,
+                    models=("reduced", "multibody")) -> None:
+    """One panel per case: `dof` of each model present over the last window_s seconds."""
+    labels = [k for k in runs if any(m in runs[k] and dof in runs[k][m].dof_names for m in models)]
     if not labels:
         return
     fig, ax = plt.subplots(len(labels), 1, figsize=(10, 2.2 * len(labels) + 0.6), sharex=True, squeeze=False)
     for a, lab in zip(ax[:, 0], labels):
-        for model, style in (("reduced", dict(lw=0.8)), ("multibody", dict(lw=0.8, alpha=0.75))):
-            r = runs[lab][model]
-            if dof in r.dof_names:
+        for j, model in enumerate(models):
+            style = dict(lw=0.8, alpha=1.0 if j == 0 else 0.75)
+            r = runs[lab].get(model)
+            if r is not None and dof in r.dof_names:
                 sel = r.t >= r.t[-1] - window_s
                 a.plot(r.t[sel], r.dof(dof)[sel], label=model, **style)
         a.set_ylabel(f"{lab}\n{dof} (m)")

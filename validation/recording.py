@@ -76,15 +76,26 @@ def log_rotor(rec, base: str, frames: dict) -> None:
 
 def validation_blueprint(labels, signals=("tip_in_plane_m/q1_in", "tip_out_of_plane_m/q1_out", "damper_stroke_m/d1",
                                           "actuator_force_N/ua1", "cable_tension_N/blade1", "nacelle_m/qn_in"),
-                         report_entity: str = "report", rotor_label: str | None = None):
+                         report_entity: str = "report", rotor_label: str | None = None, runs: dict | None = None):
     """3D rotor, per-signal time series with both models overlaid (one tab per case), and the
-    verdict table."""
+    verdict table. With runs, a case's tab shows only the signals its results have."""
     import rerun.blueprint as rrb
+
+    def has(lab, sig):
+        if runs is None or lab not in runs:
+            return True
+        name = sig.split("/")[-1]
+        for r in runs[lab].values():
+            if name in r.dof_names or name in r.actuator_names or (
+                    name.startswith("blade") and r.cable_tension.size and np.any(r.cable_tension)):
+                return True
+        return False
     tabs = []
     for lab in labels:
         views = [rrb.TimeSeriesView(name=f"{lab}: {sig.split('/')[-1]}",
-                                    contents=[f"runs/{lab}/reduced/{sig}", f"runs/{lab}/multibody/{sig}"])
-                 for sig in signals]
+                                    contents=[f"runs/{lab}/{m}/{sig}" for m in
+                                              ((runs[lab].keys()) if runs and lab in runs else ("reduced", "multibody"))])
+                 for sig in signals if has(lab, sig)]
         tabs.append(rrb.Grid(*views, name=lab))
     left = [rrb.Spatial3DView(name="multibody rotor", origin=f"{ROTOR_ROOT}/{rotor_label or labels[-1]}")] if labels else []
     left.append(rrb.TextDocumentView(name="verdict", origin=report_entity))
