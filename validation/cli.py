@@ -402,6 +402,55 @@ def _print_paper(out):
     print(f"report {out['report']}, recording {out['rrd']}")
 
 
+def _cmd_sweep(args) -> tuple[int, dict]:
+    from validation.output import atomic_path
+    from validation.plots import plot_sweep
+    from validation.sweep import parse_params, results_table, run_sweep, sweep_cases
+    params = parse_params(args.param)
+    if not params:
+        raise ModelInputError("--param NAME=V1,V2,... is required (at least one)")
+    seeds = int(check_range("--seeds", args.seeds, 1, 1000))
+    models = ["reduced", "multibody"] if args.model == "both" else [args.model]
+    if args.workers is not None:
+        check_range("--workers", args.workers, 1, 256)
+    out_dir = Path(args.out)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise ModelInputError(f"--out {out_dir}: exists and is not a folder")
+    out_dir.mkdir(parents=True, exist_ok=True)
+    from validation.output import check_writable
+    check_writable(out_dir / "sweep.parquet")
+    base = {"options": {"device": args.device, "duration_s": check_range("--duration", args.duration, 1.0, 3600.0, "s"),
+                        "wind_m_s": args.wind, "ti": args.ti, "rpm": _rpm(args), "cable": args.cable,
+                        "tension_n": args.tension},
+            "turbine": args.turbine, "mode_shapes": args.mode_shapes}
+    specs = sweep_cases(params, seeds, models, base)
+    stats = run_sweep(specs, out_dir, workers=args.workers, scheduler=args.scheduler, resume=not args.no_resume,
+                      progress=not args.json or True)
+    df = results_table(specs, out_dir)
+    table = out_dir / "sweep.parquet"
+    with atomic_path(table) as tmp:
+        df.to_parquet(tmp, index=False)
+    out = {"runs": stats["total"], "computed": stats["computed"], "reused": stats["reused"],
+           "failed": int(df["failed"].astype(bool).sum()) if "failed" in df else 0, "wall_s": stats["wall_s"],
+           "table": str(table), "params": params, "seeds": seeds, "models": models}
+    first = next(iter(params))
+    if first != "device" and first != "cable" and "reduction_tip_in_plane_p2p_m_pct" in df:
+        plot = out_dir / f"sweep_{first}.png"
+        plot_sweep(plot, df, first, title=f"in-plane tip p2p reduction vs {first} ({seeds} seeds)")
+        out["plot"] = str(plot)
+        d = df[(~df["baseline"].astype(bool)) & (~df["failed"].astype(bool))]
+        out["reduction_p2p_mean_by_value"] = {str(k): float(v) for k, v in
+                                              d.groupby(f"param_{first}")["reduction_tip_in_plane_p2p_m_pct"].mean().items()}
+        out["root_edge_del_reduction_mean_by_value"] = {str(k): float(v) for k, v in
+                                                        d.groupby(f"param_{first}")["reduction_root_edge_del_nm_pct"].mean().items()}
+    return (EXIT_OK if out["failed"] == 0 else EXIT_CHECK_FAILED), out
+
+
+def _print_sweep(out):
+    print(f"{out['runs']} cases ({out['computed']} computed, {out['reused']} reused, {out['failed']} failed) in "
+          f"{out['wall_s']:.1f} s; table {out['table']}" + (f", plot {out['plot']}" if "plot" in out else ""))
+
+
 def _cmd_view(args) -> tuple[int, dict]:
     import shutil
     import subprocess
@@ -515,6 +564,23 @@ def _build_parser() -> argparse.ArgumentParser:
     pa.add_argument("--out", default="ccatmd-paper", metavar="DIR")
     pa.add_argument("--quiet", action="store_true")
     COMMANDS["paper"] = (_cmd_paper, _print_paper)
+    sw = sub.add_parser("sweep", help="parameter sweeps and seeds on Dask, resumable")
+    _common(sw, duration=True)
+    sw.add_argument("--param", action="append", metavar="NAME=V1,V2,...",
+                    help="a swept parameter (repeatable): tension, mass_ratio, location, wind, ti, rpm, "
+                         "stroke_limit, duration, device, cable")
+    sw.add_argument("--seeds", type=int, default=6, help="turbulence seeds per combination (IEC: 6)")
+    sw.add_argument("--model", default="reduced", choices=("reduced", "multibody", "both"))
+    sw.add_argument("--device", default="ccatmd", choices=("none", "tmd", "atmd", "ccatmd"))
+    sw.add_argument("--tension", type=float, default=100e3)
+    sw.add_argument("--cable", default="paper", choices=("paper", "consistent"))
+    sw.add_argument("--wind", type=float, default=12.0)
+    sw.add_argument("--ti", type=float, default=0.10)
+    sw.add_argument("--workers", type=int, default=None, help="local Dask workers (default: one per core)")
+    sw.add_argument("--scheduler", default=None, metavar="ADDR", help="an existing Dask scheduler, e.g. tcp://127.0.0.1:8786")
+    sw.add_argument("--no-resume", action="store_true", help="recompute every case")
+    sw.add_argument("--out", default="ccatmd-sweep", metavar="DIR")
+    COMMANDS["sweep"] = (_cmd_sweep, _print_sweep)
     vw = sub.add_parser("view", help="open a recording in the Rerun viewer")
     vw.add_argument("file", metavar="FILE.rrd")
     vw.add_argument("--web", action="store_true", help="serve the web viewer on 127.0.0.1")

@@ -103,3 +103,26 @@ def plot_campbell(path, campbell: dict) -> None:
     with atomic_path(path) as tmp:
         fig.savefig(tmp, dpi=110, format="png")
     plt.close(fig)
+
+
+def plot_sweep(path, df, param: str, stat: str = "reduction_tip_in_plane_p2p_m_pct", title: str = "") -> None:
+    """Reduction vs one swept parameter: every seed as a dot, the seed mean as a line, per model."""
+    import numpy as np
+    col = f"param_{param}"
+    d = df[(~df["baseline"].astype(bool)) & (~df["failed"].astype(bool))]
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    for k, (model, g) in enumerate(d.groupby("model")):
+        x = g[col].astype(float).to_numpy()
+        y = g[stat].to_numpy()
+        ax.plot(x, y, "o", color=f"C{k}", alpha=0.45, ms=4)
+        xs = np.unique(x)
+        ax.plot(xs, [np.nanmean(y[x == v]) for v in xs], "-", color=f"C{k}", lw=1.8, label=f"{model} (seed mean)")
+    ax.set_xlabel(param)
+    ax.set_ylabel(stat.replace("_", " "))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(title or f"{stat} vs {param}", fontsize=10)
+    fig.tight_layout()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, format="png")
+    plt.close(fig)
