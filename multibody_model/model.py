@@ -21,7 +21,7 @@ import exudyn as exu
 from turbine.case import Case
 from turbine.constants import RPM_TO_RAD_S
 from turbine.errors import ModelInputError, SolverError
-from turbine.result import SimulationResult
+from turbine.result import SimulationResult, package_version
 
 from .assembly import Assembly, MultibodyOptions, build_assembly
 from .observe import Observer
@@ -295,11 +295,12 @@ class _Driver:
         if not (np.all(np.isfinite(qv)) and np.all(np.isfinite(vv))):
             self.fail_t, self.fail_msg = t, f"NaN or Inf in the state at t = {t:.3f} s"
             return False
-        if np.max(np.abs(qv[self.obs.translation_index])) > MAX_DISPLACEMENT_M:
-            self.fail_t, self.fail_msg = t, (f"|displacement| above {MAX_DISPLACEMENT_M:g} m (divergence) "
-                                             f"at t = {t:.3f} s")
-            return False
         x, psi, psi_dot = self.obs.state(qv, vv)
+        if np.max(np.abs(qv[self.obs.translation_index])) > MAX_DISPLACEMENT_M or np.max(np.abs(x[:12])) > MAX_DISPLACEMENT_M:
+            worst = DOF_NAMES[int(np.argmax(np.abs(x[:12])))]
+            self.fail_t, self.fail_msg = t, (f"|displacement| above {MAX_DISPLACEMENT_M:g} m (divergence) "
+                                             f"at t = {t:.3f} s, DOF {worst}")
+            return False
         tension, fc = self.obs.cables(qv, self.cable_len_ref, self.t_cab, self.opt.cable)
         k_step = int(round(t / self.dt))
         if t > -0.5 * self.dt and k_step <= self.n:
@@ -410,6 +411,7 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     names = DOF_NAMES if case.devices.has_dampers else UNCONTROLLED
     cols = [DOF_NAMES.index(n) for n in names]
     meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), n_elements=opt.n_elements,
+                version=package_version(),
                 cable_model_multibody=opt.cable if case.devices.has_cables else None, pre_roll_s=t_pre)
     if case.devices.has_dampers:
         meta["stroke_exceeded"] = bool(drv.stop_hits.any())

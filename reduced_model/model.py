@@ -7,7 +7,7 @@ import numpy as np
 
 from turbine.case import Case
 from turbine.errors import SolverError
-from turbine.result import SimulationResult
+from turbine.result import SimulationResult, package_version
 
 from . import matrices as mx
 from .dofs import ACTUATORS, ALL_DOFS, D, DN_IN
@@ -130,7 +130,8 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
     tension = np.zeros((3, n_ok))
     if case.devices.has_cables:
         tension[:] = np.array([b.cable_tension_n for b in case.devices.blade])[:, None]
-    meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), status=int(status), initial=initial)
+    meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), status=int(status), initial=initial,
+                version=package_version())
     strokes = qh[:n_ok][:, D] if case.devices.has_dampers else np.zeros((n_ok, 0))
     if case.devices.has_dampers and n_ok:
         lim = np.array([b.stroke_limit_m for b in case.devices.blade])

@@ -5,7 +5,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["SimulationResult", "signal_stats"]
+__all__ = ["SimulationResult", "signal_stats", "package_version"]
+
+
+def package_version() -> str:
+    """The installed ccatmd version (results carry it)."""
+    try:
+        from importlib.metadata import version
+        return version("ccatmd")
+    except Exception:
+        return "source"
 
 
 def signal_stats(x: np.ndarray) -> dict:
@@ -59,6 +68,9 @@ class SimulationResult:
         out["sim_s"] = float(self.t[-1] - self.t[0]) if self.t.size else 0.0
         out["wall_s"] = float(self.meta.get("wall_s", float("nan")))
         out["failed"] = self.failed
+        out["version"] = self.meta.get("version", "")
+        out["inputs_hash"] = self.meta.get("inputs_hash", "")
+        out["seed"] = self.meta.get("seed")
         if self.failed:
             out["message"] = self.message
         return out

@@ -217,7 +217,7 @@ def _run_options(args):
         tmd_frequency_rad_s=tmd_w, mass_ratio=args.mass_ratio, location_fraction=args.location,
         stroke_limit_m=args.stroke_limit, force_limit_n=args.force_limit,
         allow_beyond_cut_out=getattr(args, "allow_beyond_cut_out", False),
-        bts=getattr(args, "bts", None)).validate()
+        bts=getattr(args, "bts", None), allow_unstable=getattr(args, "allow_unstable", False)).validate()
 
 
 def _cmd_simulate(args) -> tuple[int, dict]:
@@ -303,6 +303,8 @@ def _out_dir(args) -> Path:
     out = Path(args.out)
     if out.exists() and not out.is_dir():
         raise ModelInputError(f"--out {out}: exists and is not a folder")
+    if out.is_dir() and any(out.iterdir()) and not getattr(args, "overwrite", False):
+        raise ModelInputError(f"--out {out}: the folder exists and is not empty; pass --overwrite to replace its files")
     out.mkdir(parents=True, exist_ok=True)
     from validation.output import check_writable
     check_writable(out / "report.md")
@@ -315,13 +317,14 @@ def _cmd_validate(args) -> tuple[int, dict]:
     from validation.plots import plot_campbell, plot_comparison, plot_spectra
     from validation.recording import record_runs, validation_blueprint
     from validation.report import check_table, validation_markdown
-    out_dir = _out_dir(args)
-    tb = _turbine(args)
     plan = ValidationPlan.quick() if args.quick else ValidationPlan()
     if args.duration is not None:
         plan = _replace_plan(plan, duration_s=check_range("--duration", args.duration, 10.0, 3600.0, "s"))
     plan = _replace_plan(plan, seed=args.seed, rpm=_rpm(args))
-    v = run_validation(tb, plan, _mb_options(args), verbose=not args.quiet)
+    mbo = _mb_options(args)
+    tb = _turbine(args)
+    out_dir = _out_dir(args)
+    v = run_validation(tb, plan, mbo, verbose=not args.quiet)
     figs = {}
     for name, fn in (("in_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_in", "blade 1 in-plane tip: reduced vs multibody")),
                      ("out_of_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_out", "blade 1 out-of-plane tip")),
@@ -367,11 +370,14 @@ def _cmd_paper(args) -> tuple[int, dict]:
     from validation.paper import paper_markdown, run_paper
     from validation.plots import plot_comparison
     from validation.recording import record_runs, validation_blueprint
-    out_dir = _out_dir(args)
-    tb = _turbine(args)
     seeds = int(check_range("--seeds", args.seeds, 1, 50))
     dur = check_range("--duration", args.duration, 10.0, 3600.0, "s")
-    pitch = None if str(args.pitch).lower() == "schedule" else check_range("--pitch", float(args.pitch), -10, 90, "deg")
+    try:
+        pitch = None if str(args.pitch).lower() == "schedule" else check_range("--pitch", float(args.pitch), -10, 90, "deg")
+    except ValueError:
+        raise ModelInputError(f"--pitch = {args.pitch!r} is not a number or 'schedule'") from None
+    tb = _turbine(args)
+    out_dir = _out_dir(args)
     p = run_paper(tb, seeds, dur, multibody=not args.no_multibody, pitch_deg=pitch, mb_options=_mb_options(args),
                   verbose=not args.quiet)
     figs = {}
@@ -540,6 +546,7 @@ def _build_parser() -> argparse.ArgumentParser:
     si.add_argument("--pitch", type=float, default=None, help="fixed pitch [deg] (default NREL schedule)")
     si.add_argument("--bts", default=None, metavar="FILE")
     si.add_argument("--allow-beyond-cut-out", action="store_true")
+    si.add_argument("--allow-unstable", action="store_true", help="run a passive case the Floquet analysis calls unstable")
     si.add_argument("--rrd", default=None, metavar="FILE.rrd", help="record the run to a Rerun file")
     COMMANDS["simulate"] = (_cmd_simulate, _print_simulate)
     st = sub.add_parser("stability", help="Floquet analysis of the periodic system")
@@ -553,6 +560,7 @@ def _build_parser() -> argparse.ArgumentParser:
     va.add_argument("--duration", type=float, default=None, help="simulated time per run [s] (default 600, quick 60)")
     va.add_argument("--out", default="ccatmd-validate", metavar="DIR", help="folder for report.md, validate.rrd, figures")
     va.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    va.add_argument("--overwrite", action="store_true", help="replace the files of an existing --out folder")
     COMMANDS["validate"] = (_cmd_validate, _print_validate)
     pa = sub.add_parser("paper", help="the paper's case table on both models, ours beside theirs")
     _common(pa)
@@ -563,6 +571,7 @@ def _build_parser() -> argparse.ArgumentParser:
     pa.add_argument("--no-multibody", action="store_true", help="reduced model only")
     pa.add_argument("--out", default="ccatmd-paper", metavar="DIR")
     pa.add_argument("--quiet", action="store_true")
+    pa.add_argument("--overwrite", action="store_true", help="replace the files of an existing --out folder")
     COMMANDS["paper"] = (_cmd_paper, _print_paper)
     sw = sub.add_parser("sweep", help="parameter sweeps and seeds on Dask, resumable")
     _common(sw, duration=True)
@@ -605,7 +614,17 @@ def _jsonable(o):
     return o
 
 
+def _terminate(signum, frame):
+    # unwinds through atomic_path, which removes its temporary file: nothing half-written stays
+    raise SystemExit(128 + signum)
+
+
 def main(argv=None) -> int:
+    import signal
+    try:
+        signal.signal(signal.SIGTERM, _terminate)
+    except ValueError:   # not the main thread (e.g. called from a test runner thread)
+        pass
     parser = _build_parser()
     try:
         args = parser.parse_args(argv)

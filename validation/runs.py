@@ -7,6 +7,8 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from turbine.case import Case
 from turbine.constants import PAPER_DAMPER_LOCATION_FRACTION, PAPER_MASS_RATIO, RPM_TO_RAD_S
 from turbine.devices import DEVICE_KINDS, make_devices
@@ -43,6 +45,7 @@ class RunOptions:
     force_limit_n: float = float("inf")
     allow_beyond_cut_out: bool = False
     bts: str | None = None
+    allow_unstable: bool = False
 
     def validate(self):
         if self.device not in DEVICE_KINDS:
@@ -90,9 +93,19 @@ def build_case(tb, o: RunOptions, loads=None) -> tuple[Case, object, dict]:
                            field_=fld, allow_beyond_cut_out=o.allow_beyond_cut_out)
         info["loads_wall_s"] = time.perf_counter() - t0
     dev = devices_for(tb, o)
+    _check_fits_the_blade(tb, o)
     case = Case(tb, dev, rpm=o.rpm, duration_s=o.duration_s, dt_s=o.dt_s, loads=loads.as_case_loads(),
                 cable_model=o.cable, meta=dict(wind_m_s=o.wind_m_s, ti=o.ti, seed=o.seed,
                                                pitch_deg=loads.pitch_deg, tension_n=o.tension_n))
+    _check_time_step(case)
+    if o.device == "tmd" and not o.allow_unstable:
+        from reduced_model.stability import floquet_stability
+        r = floquet_stability(case, include_cable=True)
+        if not r["stable"]:
+            raise ModelInputError(
+                f"device = tmd tuned at {np.sqrt(dev.blade[0].stiffness_n_m / dev.blade[0].mass_kg) / (2 * np.pi):.3f} Hz makes the "
+                f"periodic system unstable (max |Floquet multiplier| = {r['max_floquet_multiplier']:.3f} > 1; a TMD "
+                f"at 1P is parametrically excited by gravity); pass --allow-unstable to run it anyway")
     if o.device in ("atmd", "ccatmd"):
         from reduced_model.design import design_lqr, stroke_aware_lqr
         t0 = time.perf_counter()
@@ -105,6 +118,35 @@ def build_case(tb, o: RunOptions, loads=None) -> tuple[Case, object, dict]:
         info["design"] = fb.design
         info["design_wall_s"] = time.perf_counter() - t0
     return case, loads, info
+
+
+def _check_fits_the_blade(tb, o: RunOptions):
+    """The damper's stroke (one side) must fit in the chord at the damper (AeroDyn chord)."""
+    if o.device == "none":
+        return
+    from turbine.loads import aero_for
+    aero = aero_for(tb)
+    x0 = o.location_fraction * tb.blade_length_m
+    chord = float(np.interp(x0, aero.span_m, aero.chord_m))
+    check_range("--stroke-limit", o.stroke_limit_m, 0.0, chord, "m", lo_open=True,
+                hint=f"the chord at the damper (x0 = {x0:.1f} m) is {chord:.2f} m")
+
+
+MIN_STEPS_PER_PERIOD = 10
+"""Both integrators are implicit and unconditionally stable, but the multibody controller is a
+sampled (zero-order-hold) one and accuracy needs the fastest structural mode resolved: dt must
+give at least this many steps per period of the highest open-loop mode."""
+
+
+def _check_time_step(case: Case):
+    from reduced_model.model import system_for
+    s = system_for(case)
+    w = np.sqrt(np.abs(np.linalg.eigvals(s.state_matrix(0.0) @ s.state_matrix(0.0))))
+    w_max = float(np.max(w)) if w.size else 0.0
+    if w_max > 0:
+        t_min = 2 * np.pi / w_max
+        check_range("--dt", case.dt_s, 0.0, t_min / MIN_STEPS_PER_PERIOD, "s", lo_open=True,
+                    hint=f"the fastest mode has a period of {t_min:.3f} s and needs {MIN_STEPS_PER_PERIOD} steps")
 
 
 def run_model(model: str, case: Case, multibody_options=None):
