@@ -54,6 +54,7 @@ class MultibodyOptions:
     newton_rel_tol: float = 1e-4        # tip motions within 4e-6 m of a 1e-9 / 1e-5 run (benchmarks)
     newton_abs_tol: float = 1e-1
     threads: int = 1
+    damping_scale: float = 1.0
     progress: bool = False
 
     def __post_init__(self):
@@ -193,10 +194,6 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
             bs = exu.BeamSection()
             bs.stiffnessMatrix = np.diag([sec.ea[k], sec.ga[k], sec.ga[k], sec.gj[k],
                                           sec.ei_flap[k], sec.ei_edge[k]]).tolist()
-            bs.dampingMatrix = np.diag([sec.damping_edge_s * sec.ea[k], sec.damping_edge_s * sec.ga[k],
-                                        sec.damping_flap_s * sec.ga[k], sec.damping_flap_s * sec.gj[k],
-                                        sec.damping_flap_s * sec.ei_flap[k],
-                                        sec.damping_edge_s * sec.ei_edge[k]]).tolist()
             bs.massPerLength = float(sec.mass[k])
             bs.inertia = np.diag([sec.i_flap[k] + sec.i_edge[k], sec.i_flap[k], sec.i_edge[k]]).tolist()
             beam = mbs.AddObject(ei.ObjectBeamGeometricallyExact(
@@ -204,6 +201,18 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
             if g:
                 mbs.AddLoad(ei.LoadMassProportional(markerNumber=mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=beam)),
                                                     loadVector=[0, 0, -g]))
+            # structural damping: Exudyn 1.13's geometrically exact beam ignores BeamSection.dampingMatrix
+            # (measured: free-decay damping ~0), so a rotational dashpot across each element carries
+            # the stiffness-proportional bending/torsion damping, M = beta EI kappa' ~ (beta EI / le) dw
+            le = float(xn[k + 1] - xn[k])
+            d_rot = options.damping_scale * np.array([sec.damping_flap_s * sec.gj[k], sec.damping_flap_s * sec.ei_flap[k],
+                                                      sec.damping_edge_s * sec.ei_edge[k]]) / le
+            D = np.zeros((6, 6))
+            D[3:, 3:] = np.diag(d_rot)
+            mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
+                markerNumbers=[mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nodes[k])),
+                               mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nodes[k + 1]))],
+                damping=D.tolist(), rotationMarker1=(rots[k + 1].T @ rots[k]).tolist()))
         # clamp at the hub radius
         mroot = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=hub, localPosition=list(r_hub * e_i)))
         mbs.AddObject(ei.ObjectJointGeneric(markerNumbers=[mroot, mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nodes[0]))],

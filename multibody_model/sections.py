@@ -9,7 +9,8 @@ Per element (means over the element of the deck's piecewise-linear distributions
 - rotary inertia per length: FlpIner about the chord (flap rotation), EdgIner about the flap
   axis (edge rotation), their sum polar; x AdjBlMs like the mass;
 - damping: stiffness proportional, per direction, 2 zeta / omega with omega the lone blade's
-  first flap / edge frequency, so the first modes get zeta = 0.477465 % (deck BldFlDmp/BldEdDmp).
+  first flap / edge frequency, so the first modes get zeta = 0.477465 % (deck BldFlDmp/BldEdDmp);
+  applied by element dashpots (assembly.py), since the Exudyn beam ignores its damping matrix.
 """
 from __future__ import annotations
 

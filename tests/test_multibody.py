@@ -155,3 +155,17 @@ def test_600_s_ccatmd_run_completes(nrel):
     assert res.t[-1] == pytest.approx(600.0)
     np.testing.assert_allclose(res.cable_tension[:, 0], 200e3, rtol=0.01)
     assert np.all(np.isfinite(res.q)) and np.max(np.abs(res.u)) > 0
+
+
+def test_structural_damping_matches_the_deck_in_the_first_modes(nrel):
+    # BldFlDmp / BldEdDmp = 0.477465 %: free decay of the parked rotor, cyclic flap and edge modes
+    case = Case(nrel, make_devices("none", nrel), rpm=0.0, duration_s=30.0, gravity=False)
+    res = simulate(case, MultibodyOptions(spin_up_s=2.0, settle_s=4.0),
+                   q_pulse=dict(blade_in=2e4, blade_out=2e4, duration_s=0.1, pattern=(1.0, 0.4, -0.7)))
+    sl = res.t > 0.3
+    qo = np.array([res.dof(f"q{i}_out") for i in (1, 2, 3)])[:, sl]
+    qi = np.array([res.dof(f"q{i}_in") for i in (1, 2, 3)])[:, sl]
+    _, z_flap = fit_damped_frequency(qo[1] - qo[2], case.dt_s, 0.6, 0.85)
+    _, z_edge = fit_damped_frequency(qi[1] - qi[2], case.dt_s, 0.95, 1.25)
+    assert z_flap == pytest.approx(0.00477465, rel=0.05)
+    assert z_edge == pytest.approx(0.00477465, rel=0.05)
