@@ -111,3 +111,20 @@ def test_paper_command_writes_the_side_by_side_table(tmp_path, capsys):
     assert list(out.glob("paper_12ms_*.png"))
     # TI 30 % dips below cut-in at a few samples; the share is reported, not hidden
     assert all(0.0 <= v < 0.05 for v in d["clipped_fraction"].values())
+
+
+@pytest.mark.slow
+def test_full_validation_600_s(nrel):
+    # the README's main job: five cases, 600 s, both models; every check evaluated, the ones the
+    # issue names hold or fail with the physics named in the findings
+    v = run_validation(nrel, ValidationPlan(), verbose=False)
+    by = {c.name: c for c in v["checks"]}
+    assert all(isinstance(c.passed, bool) and np.isfinite(c.value) for c in v["checks"])
+    for m in ("reduced", "multibody"):
+        assert by[f"frequency.{m}.parked.blade_in_plane"].passed
+    assert by["frequency.models_agree.parked.blade_in_plane"].passed
+    for lab in ("ccatmd100", "ccatmd200"):
+        assert by[f"cable.{lab}.initial_tension"].passed
+        assert not v["runs"][lab]["multibody"].failed
+    names = {f["name"] for f in v["findings"]}
+    assert "frequency_gap_vs_bandwidth" in names and "cable.ccatmd200.which_reduced_cable_model" in names

@@ -45,7 +45,7 @@ def plot_comparison(path, runs: dict, dof: str, title: str, window_s: float = 10
                 a.plot(r.t[sel], r.dof(dof)[sel], label=model, **style)
         a.set_ylabel(f"{lab}\n{dof} (m)")
         a.grid(alpha=0.3)
-    ax[0, 0].legend(loc="upper right", fontsize=8)
+        a.legend(loc="upper right", fontsize=7)
     ax[0, 0].set_title(title)
     ax[-1, 0].set_xlabel("time (s)")
     fig.tight_layout()
