@@ -73,9 +73,16 @@ def test_recording_holds_the_simulated_arrays_and_the_layout(short_validation, t
     assert exe, "the rerun CLI comes with rerun-sdk"
     r = subprocess.run([exe, "rrd", "verify", str(path)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
-    # the blueprint is embedded in the file
-    r = subprocess.run([exe, "rrd", "stats", str(path)], capture_output=True, text=True)
-    assert r.returncode == 0
+    # the blueprint is embedded in the file, with the 3D view, time series and the verdict table
+    reader = RrdReader(str(path))
+    assert len(reader.blueprints()) == 1
+    classes = set()
+    for ch in reader.stream(store=reader.blueprints()[0]):
+        rb = ch.to_record_batch()
+        for n in rb.schema.names:
+            if "class" in n.lower():
+                classes.update(x[0] if isinstance(x, list) else x for x in rb.column(n).to_pylist() if x)
+    assert {"3D", "TimeSeries", "TextDocument"} <= classes, classes
 
 
 def test_validate_cli_writes_report_and_recording(tmp_path, capsys):
