@@ -39,8 +39,9 @@ def _log_result(rec, base: str, res) -> None:
         for i in range(res.cable_tension.shape[0]):
             rr.send_columns(f"{base}/cable_tension_N/blade{i + 1}", indexes=idx,
                             columns=rr.Scalars.columns(scalars=res.cable_tension[i]), recording=rec)
-    rr.log(f"{base}/params", rr.TextDocument(json.dumps({**res.params, **{k: v for k, v in res.meta.items()
-                                                                          if isinstance(v, (int, float, str, bool))}},
+    rr.log(f"{base}/params", rr.TextDocument(json.dumps({**res.params, "failed": bool(res.failed), "message": res.message,
+                                                         **{k: v for k, v in res.meta.items()
+                                                            if isinstance(v, (int, float, str, bool))}},
                                                         indent=1, default=str), media_type="text/plain"),
            static=True, recording=rec)
 

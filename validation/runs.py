@@ -98,10 +98,14 @@ def build_case(tb, o: RunOptions, loads=None) -> tuple[Case, object, dict]:
                 cable_model=o.cable, meta=dict(wind_m_s=o.wind_m_s, ti=o.ti, seed=o.seed,
                                                pitch_deg=loads.pitch_deg, tension_n=o.tension_n))
     _check_time_step(case)
-    if o.device == "tmd" and not o.allow_unstable:
+    if o.device == "tmd":
         from reduced_model.stability import floquet_stability
         r = floquet_stability(case, include_cable=True)
-        if not r["stable"]:
+        if not r["stable"] and o.allow_unstable:
+            import sys
+            print(f"ccatmd: warning: device = tmd: the periodic system is unstable (max |Floquet multiplier| = "
+                  f"{r['max_floquet_multiplier']:.3f}); running it because of --allow-unstable", file=sys.stderr)
+        if not r["stable"] and not o.allow_unstable:
             raise ModelInputError(
                 f"device = tmd tuned at {np.sqrt(dev.blade[0].stiffness_n_m / dev.blade[0].mass_kg) / (2 * np.pi):.3f} Hz makes the "
                 f"periodic system unstable (max |Floquet multiplier| = {r['max_floquet_multiplier']:.3f} > 1; a TMD "
