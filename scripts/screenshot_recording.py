@@ -31,7 +31,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("rrd")
     ap.add_argument("out")
-    ap.add_argument("--wait", type=float, default=25.0, help="seconds to let the viewer load and render")
+    ap.add_argument("--wait", type=float, default=100.0, help="seconds to let the viewer load and render")
     ap.add_argument("--web-port", type=int, default=9090)
     ap.add_argument("--grpc-port", type=int, default=9876)
     ap.add_argument("--size", default="1700,1000")
@@ -58,7 +58,7 @@ def main():
             page.on("console", lambda m: print(f"console: {m.text}", file=sys.stderr) if m.type == "error" else None)
             page.goto(url)
             page.wait_for_timeout(int(a.wait * 1000))
-            page.screenshot(path=a.out)
+            page.screenshot(path=a.out, timeout=180000)
             browser.close()
         print(a.out)
     finally:
