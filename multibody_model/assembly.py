@@ -19,7 +19,7 @@ import exudyn as exu
 import exudyn.itemInterface as ei
 from exudyn.rigidBodyUtilities import RotationMatrix2RotationVector, RotationMatrixX
 
-from turbine.constants import GRAVITY_M_S2, STEEL_YOUNGS_MODULUS_PA
+from turbine.constants import CABLE_YIELD_STRESS_PA, GRAVITY_M_S2, STEEL_YOUNGS_MODULUS_PA
 from turbine.devices import DeviceSet
 from turbine.errors import ModelInputError
 
@@ -269,7 +269,7 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
             if dev.cable_tension_n > 0:
                 l_cab = L - dev.location_m
                 if options.cable == "steel":
-                    area = dev.cable_tension_n / 250e6
+                    area = dev.cable_tension_n / CABLE_YIELD_STRESS_PA
                     k_cab = STEEL_YOUNGS_MODULUS_PA * area / l_cab
                     cab = mbs.AddObject(ei.ObjectConnectorSpringDamper(
                         markerNumbers=[mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=nd)),

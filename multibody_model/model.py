@@ -21,7 +21,7 @@ import exudyn as exu
 from turbine.case import Case
 from turbine.constants import RPM_TO_RAD_S
 from turbine.errors import ModelInputError, SolverError
-from turbine.result import SimulationResult, package_version
+from turbine.result import ACTUATOR_NAMES, DOF_NAMES, UNCONTROLLED_DOF_NAMES, SimulationResult, package_version
 
 from .assembly import Assembly, MultibodyOptions, build_assembly
 from .observe import Observer
@@ -31,10 +31,8 @@ __all__ = ["simulate", "MAX_DISPLACEMENT_M", "simulation_settings", "spin_angle"
 MAX_DISPLACEMENT_M = 200.0
 """A displacement above this (three blade lengths) is divergence, not a response."""
 
-DOF_NAMES = ("q1_in", "d1", "q2_in", "d2", "q3_in", "d3", "qn_in", "dn_in",
-             "q1_out", "q2_out", "q3_out", "qn_out")
-UNCONTROLLED = ("q1_in", "q2_in", "q3_in", "qn_in", "q1_out", "q2_out", "q3_out", "qn_out")
-ACTUATORS = ("ua1", "ua2", "ua3", "uan")
+UNCONTROLLED = UNCONTROLLED_DOF_NAMES
+ACTUATORS = ACTUATOR_NAMES
 
 
 def spin_angle(omega: float, t_pre: float, t_ramp: float) -> float:

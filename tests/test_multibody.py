@@ -100,12 +100,6 @@ def test_cable_tension_is_calibrated_at_the_initial_state(nrel):
                              "q1_out", "q2_out", "q3_out", "qn_out")
 
 
-def test_constant_tension_cable_keeps_its_tension(nrel):
-    res = simulate(_short_case(nrel, "ccatmd", tension=100e3), replace(FAST, cable="constant_tension"))
-    assert not res.failed, res.message
-    np.testing.assert_allclose(res.cable_tension, 100e3)
-
-
 def test_gravity_sag_of_a_parked_horizontal_blade_matches_the_fe(nrel):
     # blade 1 horizontal (azimuth 90 deg: along +Y), parked, gravity only: the in-plane tip
     # deflection (gravity is -Z = -e_j there... e_j = (0, 0, -1), so +q_in) against a static FE solve

@@ -51,6 +51,7 @@ BAD_CLI = [
     (["loads", "--wind", "-3", "--duration", "10"], "wind"),
     (["sweep", "--param", "tension=-5"], "tension"),
     (["sweep", "--param", "colour=red"], "colour"),
+    (["sweep", "--param", "tension=1e5", "--seeds", "1", "--duration", "10", "--scheduler", "nonsense://x"], "--scheduler"),
     (["paper", "--seeds", "0", "--out", "p"], "--seeds"),
     (["validate", "--duration", "-5", "--out", "v"], "--duration"),
     (["bem", "--wind", "-1"], "wind"),

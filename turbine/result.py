@@ -5,7 +5,20 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-__all__ = ["SimulationResult", "signal_stats", "package_version"]
+__all__ = ["SimulationResult", "signal_stats", "package_version", "DOF_NAMES", "UNCONTROLLED_DOF_NAMES",
+           "ACTUATOR_NAMES"]
+
+DOF_NAMES = ("q1_in", "d1", "q2_in", "d2", "q3_in", "d3", "qn_in", "dn_in",
+             "q1_out", "q2_out", "q3_out", "qn_out")
+"""12 DOFs (MODEL.md §2): blade in-plane tip q_i,in and damper d_i (relative, in-plane), nacelle
+side-to-side qn_in and its damper dn_in (relative), blade out-of-plane tips, nacelle fore-aft. [m]
+Both models report their results under these names."""
+
+UNCONTROLLED_DOF_NAMES = ("q1_in", "q2_in", "q3_in", "qn_in", "q1_out", "q2_out", "q3_out", "qn_out")
+"""8 DOFs of the uncontrolled model: the 12 less the dampers (the appendix's Eq. 52 order)."""
+
+ACTUATOR_NAMES = ("ua1", "ua2", "ua3", "uan")
+"""Actuator forces [N] between damper and structure, Eq. 28."""
 
 
 def package_version() -> str:

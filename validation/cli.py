@@ -422,9 +422,8 @@ def _cmd_sweep(args) -> tuple[int, dict]:
     out_dir = Path(args.out)
     if out_dir.exists() and not out_dir.is_dir():
         raise ModelInputError(f"--out {out_dir}: exists and is not a folder")
-    out_dir.mkdir(parents=True, exist_ok=True)
     from validation.output import check_writable
-    check_writable(out_dir / "sweep.parquet")
+    check_writable(out_dir)          # its parent must exist and be writable; created once connected
     base = {"options": {"device": args.device, "duration_s": check_range("--duration", args.duration, 1.0, 3600.0, "s"),
                         "wind_m_s": args.wind, "ti": args.ti, "rpm": _rpm(args), "cable": args.cable,
                         "tension_n": args.tension},

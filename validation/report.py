@@ -12,12 +12,8 @@ def versions() -> dict:
     import numpy
     import rerun
     import scipy
-    try:
-        from importlib.metadata import version
-        ccatmd = version("ccatmd")
-    except Exception:  # not installed as a distribution
-        ccatmd = "source"
-    return {"ccatmd": ccatmd, "python": platform.python_version(), "numpy": numpy.__version__,
+    from turbine.result import package_version
+    return {"ccatmd": package_version(), "python": platform.python_version(), "numpy": numpy.__version__,
             "scipy": scipy.__version__, "control": control.__version__, "exudyn": exudyn.__version__,
             "rerun-sdk": rerun.__version__}
 

@@ -18,6 +18,7 @@ from dataclasses import asdict, fields, replace
 from pathlib import Path
 
 from turbine.errors import ModelInputError
+from turbine.result import package_version
 
 __all__ = ["SWEEP_PARAMS", "parse_params", "sweep_cases", "case_key", "run_case", "run_sweep", "results_table"]
 
@@ -34,14 +35,6 @@ SWEEP_PARAMS = {
     "device": ("device", "", None),
     "cable": ("cable", "", None),
 }
-
-
-def _version() -> str:
-    try:
-        from importlib.metadata import version
-        return version("ccatmd")
-    except Exception:
-        return "source"
 
 
 def parse_params(items) -> dict:
@@ -122,7 +115,7 @@ def _resolved_options(spec):
 def case_key(spec: dict) -> str:
     o = _resolved_options(spec)
     h = hashlib.sha256(json.dumps(dict(options=asdict(o), model=spec["model"], turbine=str(spec.get("turbine")),
-                                       shapes=spec.get("mode_shapes"), version=_version()),
+                                       shapes=spec.get("mode_shapes"), version=package_version()),
                                   sort_keys=True, default=str).encode())
     return h.hexdigest()[:20]
 
@@ -138,7 +131,7 @@ def run_case(spec: dict) -> dict:
     from validation.runs import build_case, run_model
     t0 = time.perf_counter()
     row = dict(key=spec["key"], model=spec["model"], seed=spec["options"].get("seed"),
-               baseline=bool(spec.get("baseline", False)), version=_version(), host=platform.node(),
+               baseline=bool(spec.get("baseline", False)), version=package_version(), host=platform.node(),
                **{f"param_{k}": v for k, v in spec.get("swept", {}).items()})
     try:
         o = _resolved_options(spec)
@@ -184,9 +177,7 @@ def run_sweep(specs: list[dict], store: Path, *, workers: int | None = None, sch
     """Run the missing cases on Dask, writing each row as it finishes. limit: stop after that many
     new cases (for tests of interruption)."""
     from dask.distributed import Client, LocalCluster, as_completed
-    store.mkdir(parents=True, exist_ok=True)
-    (store / "cases").mkdir(exist_ok=True)
-    have = {p.stem for p in (store / "cases").glob("*.json")} if resume else set()
+    have = {p.stem for p in (store / "cases").glob("*.json")} if resume and (store / "cases").is_dir() else set()
     todo = [s for s in specs if s["key"] not in have]
     if limit is not None:
         todo = todo[:limit]
@@ -197,13 +188,19 @@ def run_sweep(specs: list[dict], store: Path, *, workers: int | None = None, sch
     cluster = None
     if todo:
         if scheduler:
-            client = Client(scheduler, timeout="20s")
+            try:
+                client = Client(scheduler, timeout="20s")
+            except (OSError, ValueError, TypeError) as e:
+                raise ModelInputError(f"--scheduler = {scheduler!r}: cannot connect ({type(e).__name__}: "
+                                      f"{str(e).splitlines()[0] if str(e) else ''})") from None
         else:
             import os
             n = workers or max(1, os.cpu_count() or 1)
             cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
                                    dashboard_address=None)
             client = Client(cluster)
+        store.mkdir(parents=True, exist_ok=True)
+        (store / "cases").mkdir(exist_ok=True)
         try:
             futs = client.map(run_case, todo, pure=False, key=[f"case-{s['key']}" for s in todo])
             for fut in as_completed(futs):
