@@ -17,11 +17,12 @@ import numpy as np
 
 import exudyn as exu
 import exudyn.itemInterface as ei
-from exudyn.rigidBodyUtilities import RotationMatrix2RotationVector, RotationMatrixX
+from exudyn.rigidBodyUtilities import RotationMatrix2RotationVector
 
 from turbine.constants import CABLE_YIELD_STRESS_PA, GRAVITY_M_S2, STEEL_YOUNGS_MODULUS_PA
 from turbine.devices import DeviceSet
 from turbine.errors import ModelInputError
+from turbine.frames import chord_axis
 
 from .sections import BladeBeamSections, blade_beam_sections
 
@@ -64,6 +65,15 @@ class MultibodyOptions:
             raise ModelInputError(f"cable = {self.cable!r} is not one of {', '.join(CABLE_KINDS)}")
         if not 0.0 <= self.spectral_radius <= 1.0:
             raise ModelInputError(f"spectral_radius = {self.spectral_radius:g} is outside 0..1")
+
+
+def section_frame(e_r: np.ndarray, e_in: np.ndarray, twist_rad: float) -> np.ndarray:
+    """Rotation matrix (columns: local x, y, z in X, Y, Z) of a blade node: x radial, y along
+    the chord toward the leading edge, z = x cross y, the twist toward feather of turbine/frames.py.
+    The section's bending stiffness about y is the flapwise one, about z the edgewise one."""
+    ci, co = chord_axis(twist_rad)
+    chord = ci * e_in + co * np.array([1.0, 0.0, 0.0])
+    return np.column_stack([e_r, chord, np.cross(e_r, chord)])
 
 
 def _unit_vectors(psi: float):
@@ -177,11 +187,9 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
     for i in range(3):
         psi = psi_start + 2 * math.pi * i / 3
         e_i, e_j = _unit_vectors(psi)
-        base = np.column_stack([e_i, e_j, np.cross(e_i, e_j)])
         nodes, rots = [], []
         for k in range(nn):
-            # structural twist about the pitch axis (positive twist turns the chord towards flap)
-            R = base @ RotationMatrixX(-sec.twist_nodes_rad[k])
+            R = section_frame(e_i, e_j, sec.twist_nodes_rad[k])
             pos = (r_hub + xn[k]) * e_i
             vel = np.cross(w0, pos)
             w_loc = R.T @ w0

@@ -36,7 +36,8 @@ def main():
     ap.add_argument("--grpc-port", type=int, default=9876)
     ap.add_argument("--size", default="1700,1000")
     a = ap.parse_args()
-    rerun = shutil.which("rerun")
+    from validation.recording import rerun_executable
+    rerun = rerun_executable()
     chrome = shutil.which("chromium") or shutil.which("chromium-browser")
     if not rerun or not chrome:
         sys.exit("needs the rerun CLI (rerun-sdk) and chromium")

@@ -1,9 +1,14 @@
 """An independent beam finite-element model of one blade (numpy), for the tests.
 
-Euler-Bernoulli bending in two planes with the twisted-section coupling (paper Eq. 8), cubic
+Euler-Bernoulli bending in two planes with twisted principal axes, cubic
 Hermite elements, consistent translational mass, 3-point Gauss quadrature of linearly
 interpolated section data; optional rotation (centrifugal axial force N(x), in-plane softening
 -Omega^2 mu). Clamped at the root. Not used by the package.
+
+Section stiffness: the principal tensor diag(EI_edge, EI_flap) rotated into (in-plane v,
+out-of-plane w) by the twist, built here from the geometry alone (not from the package's
+formula): v toward the leading edge, w downwind, twist toward feather turns the leading edge
+upwind, so the chord (edgewise axis) is (cos b, -sin b) and the flap axis (sin b, cos b).
 """
 import numpy as np
 from scipy.linalg import eigh
@@ -15,6 +20,14 @@ def _hermite(xi, le):
     dN = np.array([-6 * xi + 6 * xi**2, le * (1 - 4 * xi + 3 * xi**2), 6 * xi - 6 * xi**2, le * (-2 * xi + 3 * xi**2)]) / le
     ddN = np.array([-6 + 12 * xi, le * (-4 + 6 * xi), 6 - 12 * xi, le * (-2 + 6 * xi)]) / le**2
     return N, dN, ddN
+
+
+def _section_tensor(ei_edge, ei_flap, twist):
+    """2x2 bending stiffness in (v, w): R diag(EI_edge, EI_flap) R^T, R = [chord, flap axis]."""
+    chord = np.array([np.cos(twist), -np.sin(twist)])
+    flap = np.array([np.sin(twist), np.cos(twist)])
+    R = np.column_stack([chord, flap])
+    return R @ np.diag([ei_edge, ei_flap]) @ R.T
 
 
 def _assemble(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, n_el, omega, hub_radius):
@@ -44,8 +57,8 @@ def _assemble(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, n_el, omega, hub_ra
             ee = np.interp(x, x_st, ei_edge_st)
             ef = np.interp(x, x_st, ei_flap_st)
             b = np.interp(x, x_st, twist_st)
-            mean, half = 0.5 * (ee + ef), 0.5 * (ee - ef)
-            eiv, eiw, eivw = mean + half * np.cos(2 * b), mean - half * np.cos(2 * b), half * np.sin(2 * b)
+            D = _section_tensor(ee, ef, b)
+            eiv, eiw, eivw = D[0, 0], D[1, 1], D[0, 1]
             N, dN, ddN = _hermite(g, le)
             Bv = np.zeros(8)
             Bw = np.zeros(8)
@@ -97,3 +110,46 @@ def blade_frequencies(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, n_el=120, o
         ew = np.sum(v[2::4] ** 2)
         modes.append("in" if ev > ew else "out")
     return f, modes
+
+
+def static_tip_deflection_under_load(x_st, ei_edge_st, ei_flap_st, twist_st, load="tip", direction="out",
+                                     n_el=120):
+    """(in-plane v, out-of-plane w) tip deflection [m] per newton of load: a unit force at the tip
+    (load 'tip') or a uniform unit line load [N/m] (load 'uniform') along the out-of-plane
+    (direction 'out', downwind) or in-plane ('in', toward the leading edge) axis."""
+    mu = np.ones_like(np.asarray(x_st, dtype=float))
+    K, M = _assemble(x_st, mu, ei_edge_st, ei_flap_st, twist_st, n_el, 0.0, 0.0)
+    f = np.zeros(K.shape[0])
+    off = 0 if direction == "in" else 2
+    if load == "tip":
+        f[-4 + off] = 1.0
+    else:
+        a = np.zeros(K.shape[0])
+        a[off::4] = 1.0
+        f = M @ a            # consistent nodal loads of a unit line load (mu = 1)
+    free = np.arange(4, K.shape[0])
+    u = np.zeros(K.shape[0])
+    u[free] = np.linalg.solve(K[np.ix_(free, free)], f[free])
+    return u[-4], u[-2]
+
+
+def galerkin_tip_deflection(x_st, ei_edge_st, ei_flap_st, twist_st, phi_in, phi_out, load="tip", n_el=120):
+    """The same loads as static_tip_deflection_under_load (out-of-plane, per newton), solved in
+    the two-function subspace (phi_in along v, phi_out along w) of this FE's stiffness: the
+    Ritz approximation a one-mode-per-direction model makes. phi_* are callables of x [m] with
+    .slope(x). Returns the (in-plane, out-of-plane) tip deflection [m]."""
+    mu = np.ones_like(np.asarray(x_st, dtype=float))
+    K, M = _assemble(x_st, mu, ei_edge_st, ei_flap_st, twist_st, n_el, 0.0, 0.0)
+    xs = np.linspace(0, x_st[-1], n_el + 1)
+    P = np.zeros((K.shape[0], 2))
+    P[0::4, 0], P[1::4, 0] = phi_in(xs), phi_in.slope(xs)
+    P[2::4, 1], P[3::4, 1] = phi_out(xs), phi_out.slope(xs)
+    f = np.zeros(K.shape[0])
+    if load == "tip":
+        f[-2] = 1.0
+    else:
+        a = np.zeros(K.shape[0])
+        a[2::4] = 1.0
+        f = M @ a
+    q = np.linalg.solve(P.T @ K @ P, P.T @ f)
+    return q[0] * phi_in(xs[-1]), q[1] * phi_out(xs[-1])

@@ -69,7 +69,8 @@ def test_recording_holds_the_simulated_arrays_and_the_layout(short_validation, t
     for e in ("/rotor/ccatmd200/blades", "/rotor/ccatmd200/dampers", "/rotor/ccatmd200/cables", "/report",
               "/loads/hub_wind_m_s", "/runs/none/multibody/nacelle_m/qn_in"):
         assert e in entities, e
-    exe = shutil.which("rerun")
+    from validation.recording import rerun_executable
+    exe = rerun_executable()
     assert exe, "the rerun CLI comes with rerun-sdk"
     r = subprocess.run([exe, "rrd", "verify", str(path)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .deck import ElastoDynBlade
+from .frames import twisted_stiffness
 from .modeshapes import ModeShape
 
 __all__ = ["BladeSections", "BladeModalProperties", "blade_sections", "blade_modal_properties",
@@ -21,23 +22,15 @@ __all__ = ["BladeSections", "BladeModalProperties", "blade_sections", "blade_mod
 _N_GRID = 20001
 
 
-def twisted_stiffness(ei_edge, ei_flap, twist_rad):
-    """Paper Eq. 8: (EI_in, EI_out, EI_inout) of a section whose principal axes are twisted by beta."""
-    mean = 0.5 * (ei_edge + ei_flap)
-    half = 0.5 * (ei_edge - ei_flap)
-    c2, s2 = np.cos(2 * twist_rad), np.sin(2 * twist_rad)
-    return mean + half * c2, mean - half * c2, half * s2
-
-
 @dataclass(frozen=True)
 class BladeSections:
     """Section properties on a fine grid along the blade."""
     x_m: np.ndarray           # [m] from the root
     mass_per_length: np.ndarray  # [kg/m]
-    ei_in: np.ndarray         # [N m^2] in the rotor plane (Eq. 8)
+    ei_in: np.ndarray         # [N m^2] in the rotor plane (Eq. 8, frames of turbine/frames.py)
     ei_out: np.ndarray        # [N m^2] out of the rotor plane
-    ei_inout: np.ndarray      # [N m^2] product term
-    twist_rad: np.ndarray     # [rad] structural twist
+    ei_inout: np.ndarray      # [N m^2] product term (turbine/frames.py: < 0 for twist toward feather)
+    twist_rad: np.ndarray     # [rad] structural twist, positive toward feather
     hub_radius_m: float
 
     @property

@@ -239,6 +239,11 @@ def _cmd_simulate(args) -> tuple[int, dict]:
     if args.model == "multibody":
         out.update(n_elements=res.meta["n_elements"], multibody_cable=mb.cable, solver=res.meta.get("solver"),
                    stop_hits=res.meta.get("stop_hits"), initial_tension_N=res.meta.get("initial_tension_N"))
+    from turbine.frames import SIGN_CONVENTION
+    out["sign_convention"] = SIGN_CONVENTION
+    if case.loads is not None:
+        from reduced_model.static_split import static_in_plane_split
+        out["static_in_plane_split_m"] = static_in_plane_split(case)
     if res.failed:
         out["failed_at_s"] = float(res.t[-1]) if res.t.size else 0.0
     if "stroke_aware" in info:
@@ -258,6 +263,12 @@ def _print_simulate(out):
     print(f"{out['model']} / {out['device']}: in-plane tip p2p {a['p2p']:.3f} m, peak {a['peak']:.3f} m, "
           f"std {a['std']:.3f} m; out-of-plane p2p {b['p2p']:.3f} m; stroke max {out['stroke_max_m']:.2f} m; "
           f"force max {out['force_max_N']:.0f} N; {out['wall_s'] * 1e3:.0f} ms")
+    print(f"  in-plane tip mean {a['mean']:+.3f} m, out-of-plane mean {b['mean']:+.3f} m "
+          "(in-plane + toward the leading edge, out-of-plane + downwind)")
+    sp = out.get("static_in_plane_split_m")
+    if sp:
+        print(f"  static in-plane tip under the mean loads (reduced model): tangential load {sp['tangential_m']:+.3f} m, "
+              f"flap-edge coupling {sp['coupling_m']:+.3f} m, total {sp['total_m']:+.3f} m")
 
 
 def _cmd_stability(args) -> tuple[int, dict]:
@@ -462,7 +473,8 @@ def _cmd_view(args) -> tuple[int, dict]:
     p = Path(args.file)
     if not p.is_file():
         raise ModelInputError(f"FILE {p}: no such recording")
-    exe = shutil.which("rerun")
+    from .recording import rerun_executable
+    exe = rerun_executable()
     if exe is None:
         raise ModelInputError("the rerun viewer is not installed (pip install 'rerun-sdk==0.41.*')")
     cmd = [exe, str(p)]

@@ -13,7 +13,21 @@ import rerun as rr
 
 from .output import atomic_path
 
-__all__ = ["record_runs", "read_scalars", "SIGNALS", "validation_blueprint", "log_rotor", "ROTOR_ROOT"]
+__all__ = ["record_runs", "read_scalars", "SIGNALS", "validation_blueprint", "log_rotor", "ROTOR_ROOT",
+           "rerun_executable"]
+
+
+def rerun_executable() -> str | None:
+    """The `rerun` CLI that came with rerun-sdk: on PATH, or beside this interpreter (a venv
+    used without activating it)."""
+    import shutil
+    import sys
+    from pathlib import Path
+    exe = shutil.which("rerun")
+    if exe is None:
+        cand = Path(sys.executable).parent / "rerun"
+        exe = str(cand) if cand.is_file() else None
+    return exe
 
 ROTOR_ROOT = "rotor"
 
