@@ -39,6 +39,9 @@ TOLERANCES = {
     "stroke_margin": (1.0, "the damper stroke must stay within the limit (ratio <= 1)"),
     "tension_constancy": (0.10, "the reduced model assumes a constant tension; +-10 % of T_cab"),
     "initial_tension": (0.01, "the cable tension at t = 0 equals T_cab within 1 %"),
+    "mean_in_plane": (0.05, "issue 11: the two models' mean in-plane tip deflections within 5 % of each other"),
+    "mean_in_plane_sign": (0.0, "issue 11 (turbine/frames.py): thrust and pT both push the tip toward the leading "
+                                "edge, so the mean in-plane deflection is positive"),
 }
 
 
@@ -254,6 +257,24 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                            "blade 1 in-plane tip, reduced vs multibody", ref=1.0))
         checks.append(_rel(f"{pre}.out_of_plane_std", Mr["out_of_plane"]["std"], Mm["out_of_plane"]["std"],
                            "std_out_of_plane", "m"))
+        if label == "none":
+            for model, M_ in (("reduced", Mr), ("multibody", Mm)):
+                checks.append(_min(f"{pre}.in_plane_mean_toward_leading_edge.{model}", M_["in_plane"]["mean"],
+                                   "mean_in_plane_sign", "m", "blade 1, mean over the run", ref=0.0))
+            checks.append(_rel(f"{pre}.in_plane_mean", Mr["in_plane"]["mean"], Mm["in_plane"]["mean"], "mean_in_plane",
+                               "m", "reduced (value) vs multibody (reference), blade 1"))
+            from reduced_model.static_split import static_in_plane_split
+            sp = static_in_plane_split(case)
+            metrics[label]["_static_in_plane_split_m"] = sp
+            findings.append({"name": "mean_in_plane.split", "value": sp["total_m"], "unit": "m", "detail": sp,
+                             "text": f"mean in-plane tip deflection (blade 1, toward the leading edge): reduced "
+                                     f"{Mr['in_plane']['mean']:+.3f} m, multibody {Mm['in_plane']['mean']:+.3f} m "
+                                     f"({100 * (Mr['in_plane']['mean'] / Mm['in_plane']['mean'] - 1):+.1f} %); the "
+                                     f"reduced model's static split under the mean loads: tangential load "
+                                     f"{sp['tangential_m']:+.3f} m, flap-edge coupling under the thrust "
+                                     f"{sp['coupling_m']:+.3f} m. The coupled part is where one assumed shape per "
+                                     f"direction is weakest: against a beam FE its coupled deflection under a uniform "
+                                     f"downwind load is 15 % small (docs/frames.md)"})
         checks.append(_rel(f"{pre}.in_plane_1p_amplitude", Mr["in_plane"]["amp_1p"], Mm["in_plane"]["amp_1p"],
                            "peak_1p", "m"))
         checks.append(_rel(f"{pre}.in_plane_mode_peak", Mr["in_plane"]["mode_peak_hz"], Mm["in_plane"]["mode_peak_hz"],

@@ -70,8 +70,9 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
                                               "tower_fore_aft_hz")]
             out.append(f"| {r:g} | {model} | " + " | ".join(f"{x:.4f}" for x in vals) + " |")
     out += ["", "## Responses (blade 1 tip)", "",
-            "| case | model | in-plane std (m) | in-plane p2p (m) | in-plane peak (m) | out-of-plane std (m) | "
-            "stroke max (m) | force max (kN) | corr. with multibody |", "|---|---|---|---|---|---|---|---|---|"]
+            "| case | model | in-plane mean (m, + toward LE) | in-plane std (m) | in-plane p2p (m) | in-plane peak (m) | "
+            "out-of-plane mean (m, + downwind) | out-of-plane std (m) | stroke max (m) | force max (kN) | "
+            "corr. with multibody |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, m in v["metrics"].items():
         for model, s in m.items():
             if model.startswith("_") or model in ("correlation", "reduction_percent"):
@@ -81,8 +82,9 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
                 import numpy as np
                 a, b = v["runs"][label][model].dof("q1_in"), v["runs"][label]["multibody"].dof("q1_in")
                 corr = f"{np.corrcoef(a, b)[0, 1]:.3f}"
-            out.append(f"| {label} | {model} | {s['in_plane']['std']:.3f} | {s['in_plane']['p2p']:.3f} | "
-                       f"{s['in_plane']['peak']:.3f} | {s['out_of_plane']['std']:.3f} | "
+            out.append(f"| {label} | {model} | {s['in_plane']['mean']:+.3f} | {s['in_plane']['std']:.3f} | "
+                       f"{s['in_plane']['p2p']:.3f} | {s['in_plane']['peak']:.3f} | {s['out_of_plane']['mean']:+.3f} | "
+                       f"{s['out_of_plane']['std']:.3f} | "
                        f"{_fmt(s.get('stroke_max_m'))} | {_fmt(s.get('force_max_N', 0) / 1e3) if 'force_max_N' in s else '-'} | {corr} |")
     out += ["", "### Reductions vs uncontrolled, in-plane (%)", "", "| case | stat | reduced | multibody | reduced, paper cable |",
             "|---|---|---|---|---|"]
