@@ -55,6 +55,7 @@ class MultibodyOptions:
     newton_rel_tol: float = 1e-4        # tip motions within 4e-6 m of a 1e-9 / 1e-5 run (benchmarks)
     newton_abs_tol: float = 1e-1
     threads: int = 1
+    load_jacobian: str = "zero"           # 'zero' (declared) or 'numerical' (Exudyn's default, before issue 13)
     damping_scale: float = 1.0
     progress: bool = False
 
@@ -63,6 +64,8 @@ class MultibodyOptions:
             raise ModelInputError(f"n_elements = {self.n_elements} is outside 4..400")
         if self.cable not in CABLE_KINDS:
             raise ModelInputError(f"cable = {self.cable!r} is not one of {', '.join(CABLE_KINDS)}")
+        if self.load_jacobian not in ("zero", "numerical"):
+            raise ModelInputError(f"load_jacobian = {self.load_jacobian!r} is not one of zero, numerical")
         if not 0.0 <= self.spectral_radius <= 1.0:
             raise ModelInputError(f"spectral_radius = {self.spectral_radius:g} is outside 0..1")
 
@@ -306,7 +309,16 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
     # nodal loads (aerodynamics; updated every step) through one generic object over the blade nodes
     all_nodes = [n for nodes in blade_nodes for n in nodes]
     asm.n_load = 6 * len(all_nodes)
-    asm.load_object = mbs.AddObject(ei.ObjectGenericODE2(nodeNumbers=all_nodes, forceVector=[0.0] * asm.n_load))
+    if options.load_jacobian == "zero":
+        # the nodal loads do not depend on the state within a step: declare a zero Jacobian, or
+        # Exudyn differentiates this object numerically over all its 6 x 75 coordinates
+        zero = exu.MatrixContainer()
+        zero.Initialize(asm.n_load, asm.n_load, False)
+        asm._zero_jacobian = zero
+        jac = {"jacobianUserFunction": lambda mbs_, t, i, q, q_t, f2, f2t: zero}
+    else:
+        jac = {}
+    asm.load_object = mbs.AddObject(ei.ObjectGenericODE2(nodeNumbers=all_nodes, forceVector=[0.0] * asm.n_load, **jac))
     asm.load_coord = (np.arange(3)[:, None, None] * nn * 6 + np.arange(nn)[None, :, None] * 6
                       + np.arange(3)[None, None, :])
     if station_r_m is not None:

@@ -23,6 +23,7 @@ from turbine.constants import RPM_TO_RAD_S
 from turbine.errors import ModelInputError, SolverError
 from turbine.result import ACTUATOR_NAMES, DOF_NAMES, UNCONTROLLED_DOF_NAMES, SimulationResult, package_version
 
+from ._exudyn import FAST_BUILD
 from .assembly import Assembly, MultibodyOptions, build_assembly
 from .observe import Observer
 
@@ -320,7 +321,7 @@ class _Driver:
         mbs.SetObjectParameter(self.asm.hub_drive, "offset", -turned)
         self._set_loads(int(round(t1 / self.dt)) if t1 > 0 else 0, self.asm.psi_start + turned)
         if self.has_d:
-            self._set_dampers(self.obs.modal_state(qv, vv)[0] if self.G is not None else x)
+            self._set_dampers(self.obs.modal_state(qv, vv, (x, psi, psi_dot))[0] if self.G is not None else x)
         if self.progress and self.n > 0:
             pct = int(100 * max(t, 0.0) / (self.n * self.dt))
             if pct != self._last_pct and pct % 5 == 0:
@@ -409,7 +410,7 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     names = DOF_NAMES if case.devices.has_dampers else UNCONTROLLED
     cols = [DOF_NAMES.index(n) for n in names]
     meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), n_elements=opt.n_elements,
-                version=package_version(),
+                version=package_version(), exudyn_build="fast" if FAST_BUILD else "checked",
                 cable_model_multibody=opt.cable if case.devices.has_cables else None, pre_roll_s=t_pre)
     if case.devices.has_dampers:
         meta["stroke_exceeded"] = bool(drv.stop_hits.any())

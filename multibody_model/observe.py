@@ -39,6 +39,8 @@ class Observer:
         self.translation_index = np.concatenate([asm.blade_coord.ravel(), self.h[:3]])
         self.offsets = np.arange(3) * _TWO_PI_3
         self.w_in = self.w_out = None
+        self._psi_cached = None
+        self._frames_cached = None
 
     def set_modal_filter(self, x_nodes, node_mass, phi_in, phi_out):
         """Weights of the modal projection (node positions from the root, lumped node masses)."""
@@ -46,9 +48,11 @@ class Observer:
         self.w_in = node_mass * pi / np.sum(node_mass * pi**2)
         self.w_out = node_mass * po / np.sum(node_mass * po**2)
 
-    def modal_state(self, qv, vv):
-        """Like state(), with the blade coordinates from the modal projection."""
-        x, psi, psi_dot = self.state(qv, vv)
+    def modal_state(self, qv, vv, base=None):
+        """Like state(), with the blade coordinates from the modal projection; base = the
+        (x, psi, psi_dot) state() already gave for this qv, vv."""
+        x, psi, psi_dot = base if base is not None else self.state(qv, vv)
+        x = x.copy()
         ei, ej = self.frames(psi)
         ph = qv[self.h[:3]]
         vh = vv[self.h[:3]]
@@ -67,10 +71,16 @@ class Observer:
         return self.asm.psi_start - qv[self.h[3]], -vv[self.h[3]]
 
     def frames(self, psi):
+        """(e_i, e_j) of the three blades (3, 3) at hub azimuth psi (cached for the last psi)."""
+        if psi == self._psi_cached:
+            return self._frames_cached
         ps = psi + self.offsets
         s, c = np.sin(ps), np.cos(ps)
-        ei = np.stack([np.zeros(3), s, c], axis=1)
-        ej = np.stack([np.zeros(3), c, -s], axis=1)
+        ei = np.zeros((3, 3))
+        ej = np.zeros((3, 3))
+        ei[:, 1], ei[:, 2] = s, c
+        ej[:, 1], ej[:, 2] = c, -s
+        self._psi_cached, self._frames_cached = psi, (ei, ej)
         return ei, ej
 
     def state(self, qv, vv):

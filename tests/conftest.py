@@ -1,3 +1,9 @@
+import os
+
+# the tests run Exudyn's range-checked build (multibody_model/_exudyn.py); test_multibody checks
+# that the fast build the CLI uses gives the same numbers
+os.environ.setdefault("CCATMD_EXUDYN_FAST", "0")
+
 import numpy as np
 import pytest
 

@@ -163,3 +163,28 @@ def test_structural_damping_matches_the_deck_in_the_first_modes(nrel):
     _, z_edge = fit_damped_frequency(qi[1] - qi[2], case.dt_s, 0.95, 1.25)
     assert z_flap == pytest.approx(0.00477465, rel=0.05)
     assert z_edge == pytest.approx(0.00477465, rel=0.05)
+
+
+def test_fast_exudyn_build_gives_the_checked_builds_numbers(tmp_path):
+    # the CLI loads exudynCPPfast (no range checks, multibody_model/_exudyn.py); the tests run the
+    # checked build: a short CCATMD run must give the same tip histories in both, to round-off
+    # (the fast build uses AVX2/FMA, so the last bits differ)
+    import json
+    import os
+    import subprocess
+    import sys
+    code = ("import json, sys; from multibody_model import simulate, MultibodyOptions; "
+            "from multibody_model._exudyn import FAST_BUILD; from turbine import load_turbine; "
+            "from validation.runs import RunOptions, build_case; tb = load_turbine(); "
+            "case, _, _ = build_case(tb, RunOptions(device='ccatmd', tension_n=200e3, duration_s=2.0)); "
+            "r = simulate(case, MultibodyOptions(spin_up_s=2.0, settle_s=2.0)); "
+            "print(json.dumps({'fast': FAST_BUILD, 'q': r.dof('q1_in').tolist(), 'd': r.dof('d1').tolist()}))")
+    out = {}
+    for flag in ("1", "0"):
+        env = dict(os.environ, CCATMD_EXUDYN_FAST=flag)
+        r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, cwd=tmp_path)
+        assert r.returncode == 0, r.stderr
+        out[flag] = json.loads(r.stdout.strip().splitlines()[-1])
+    assert out["1"]["fast"] and not out["0"]["fast"]
+    np.testing.assert_allclose(out["1"]["q"], out["0"]["q"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(out["1"]["d"], out["0"]["d"], rtol=0, atol=1e-9)

@@ -162,9 +162,13 @@ def _log(msg, verbose):
         print(f"ccatmd validate: {msg}", file=sys.stderr, flush=True)
 
 
-def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool = True) -> dict:
+def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool = True, workers: int = 1) -> dict:
     """Run both models on the plan's cases and evaluate every check. Returns a dict with
-    'checks', 'findings', 'frequencies', 'campbell', 'metrics', 'runs' (results), 'loads'."""
+    'checks', 'findings', 'frequencies', 'campbell', 'metrics', 'runs' (results), 'loads'.
+
+    The multibody runs (eigenvalues, free decays, one run per case) are independent: with
+    workers > 1 they run in parallel on a local Dask cluster (validation/parallel.py); the
+    reduced runs, which start from each multibody run's state at t = 0, follow here."""
     from multibody_model import MultibodyOptions
     from multibody_model import simulate as mb_sim
     from multibody_model.frequencies import natural_frequencies as mb_freq
@@ -174,6 +178,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     from turbine.case import Case
     from turbine.devices import make_devices
     from turbine.loads import make_loads
+    from validation.parallel import run_jobs
     from validation.runs import build_case
 
     mbo = mb_options or MultibodyOptions()
@@ -181,13 +186,30 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     checks: list[Check] = []
     findings: list[dict] = []
 
+    # ---- the multibody runs, all independent ----------------------------------------------
+    _log(f"loads: {plan.wind_m_s:g} m/s, TI {plan.ti:g}, seed {plan.seed}, {plan.duration_s:g} s", verbose)
+    loads = make_loads(turbine, plan.wind_m_s, plan.ti, plan.seed, plan.duration_s, 0.01, plan.rpm)
+    built = {label: build_case(turbine, _case_options(label, plan, "consistent"), loads=loads) for label in plan.cases}
+    serial = workers <= 1
+    mbo_run = replace(mbo, progress=verbose and serial)
+    jobs = {}
+    for label in plan.cases:       # longest first
+        jobs[("run", label)] = (mb_sim, (built[label][0], mbo_run), {})
+        if label == plan.constant_tension_case:
+            jobs[("run_constant_tension", label)] = (mb_sim, (built[label][0], replace(mbo_run, cable="constant_tension")), {})
+    for rpm in dict.fromkeys((plan.rpm, *plan.multibody_campbell_rpm, 0.0)):
+        jobs[("frequencies", rpm)] = (mb_freq, (turbine, rpm, mbo), {})
+    _log(f"{len(jobs)} multibody runs ({plan.duration_s:g} s cases, free decays, eigenvalues) on "
+         f"{max(workers, 1)} worker(s)", verbose)
+    mb_out = run_jobs(jobs, workers, progress=verbose, label="multibody")
+
     # ---- frequencies and Campbell table ---------------------------------------------------
     _log("frequencies", verbose)
 
     def red_freq(rpm):
         return red_freq_of(system_for(Case(turbine, make_devices("none", turbine), rpm=rpm)))
     freqs = {"reduced": {"parked": red_freq(0.0), "rotating": red_freq(plan.rpm)}}
-    freqs["multibody"] = {"parked": mb_freq(turbine, 0.0, mbo), "rotating": mb_freq(turbine, plan.rpm, mbo)}
+    freqs["multibody"] = {"parked": mb_out[("frequencies", 0.0)], "rotating": mb_out[("frequencies", plan.rpm)]}
     keys = ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz", "tower_fore_aft_hz")
     refs = {"blade_in_plane_hz": (PAPER_BLADE_IN_PLANE_HZ, "freq_vs_paper"),
             "blade_out_of_plane_hz": (PAPER_BLADE_OUT_OF_PLANE_HZ, "freq_vs_paper"),
@@ -218,20 +240,16 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         for k in keys:
             campbell["reduced"][k].append(f[k])
     for rpm in plan.multibody_campbell_rpm:
-        f = freqs["multibody"]["parked"] if rpm == 0 else (
-            freqs["multibody"]["rotating"] if rpm == plan.rpm else mb_freq(turbine, rpm, mbo))
+        f = mb_out[("frequencies", rpm)]
         for k in keys:
             campbell["multibody"][k].append(f[k])
 
     # ---- responses under identical loads ------------------------------------------------------
-    _log(f"loads: {plan.wind_m_s:g} m/s, TI {plan.ti:g}, seed {plan.seed}, {plan.duration_s:g} s", verbose)
-    loads = make_loads(turbine, plan.wind_m_s, plan.ti, plan.seed, plan.duration_s, 0.01, plan.rpm)
     runs: dict = {}
     metrics: dict = {}
     for label in plan.cases:
-        case, _, info = build_case(turbine, _case_options(label, plan, "consistent"), loads=loads)
-        _log(f"{label}: multibody ({plan.duration_s:g} s)", verbose)
-        mb = mb_sim(case, replace(mbo, progress=verbose))
+        case, _, info = built[label]
+        mb = mb_out[("run", label)]
         runs[label] = {"multibody": mb}
         if mb.failed:
             checks.append(Check(f"run.{label}.multibody_completes", 0.0, 1.0, 1.0, False, "min", "", "a run must complete",
@@ -244,8 +262,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
             rr_ = red_sim(rc, q0=q0, v0=v0)
             runs[label]["reduced" if cab == "consistent" else "reduced_paper_cable"] = rr_
         if label == plan.constant_tension_case:
-            _log(f"{label}: multibody with a constant-tension cable", verbose)
-            runs[label]["multibody_constant_tension"] = mb_sim(case, replace(mbo, cable="constant_tension", progress=verbose))
+            runs[label]["multibody_constant_tension"] = mb_out[("run_constant_tension", label)]
         metrics[label] = {m: response_metrics(r, plan.rpm) for m, r in runs[label].items() if not r.failed}
         metrics[label]["_controller"] = info.get("design", "")
         red, m_ = runs[label]["reduced"], mb
@@ -365,4 +382,4 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     passed = all(c.passed for c in checks)
     return dict(checks=checks, findings=findings, frequencies=freqs, campbell=campbell, metrics=metrics,
                 runs=runs, loads=loads, passed=passed, wall_s=time.perf_counter() - t_start,
-                plan=asdict(plan), n_elements=mbo.n_elements)
+                plan=asdict(plan), n_elements=mbo.n_elements, workers=max(workers, 1))

@@ -335,7 +335,7 @@ def _cmd_validate(args) -> tuple[int, dict]:
     mbo = _mb_options(args)
     tb = _turbine(args)
     out_dir = _out_dir(args)
-    v = run_validation(tb, plan, mbo, verbose=not args.quiet)
+    v = run_validation(tb, plan, mbo, verbose=not args.quiet, workers=_workers(args))
     figs = {}
     for name, fn in (("in_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_in", "blade 1 in-plane tip: reduced vs multibody")),
                      ("out_of_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_out", "blade 1 out-of-plane tip")),
@@ -359,6 +359,13 @@ def _cmd_validate(args) -> tuple[int, dict]:
               "plan": v["plan"], "seed": plan.seed, "n_elements": v["n_elements"], "wall_s": v["wall_s"],
               "report": str(out_dir / "report.md"), "rrd": str(rrd)}
     return (EXIT_OK if v["passed"] else EXIT_CHECK_FAILED), result
+
+
+def _workers(args) -> int:
+    from validation.parallel import default_workers
+    if args.workers is None:
+        return default_workers()
+    return int(check_range("--workers", args.workers, 1, 256))
 
 
 def _replace_plan(plan, **kw):
@@ -389,8 +396,9 @@ def _cmd_paper(args) -> tuple[int, dict]:
         raise ModelInputError(f"--pitch = {args.pitch!r} is not a number or 'schedule'") from None
     tb = _turbine(args)
     out_dir = _out_dir(args)
+    mb_seeds = int(check_range("--multibody-seeds", args.multibody_seeds, 1, seeds))
     p = run_paper(tb, seeds, dur, multibody=not args.no_multibody, pitch_deg=pitch, mb_options=_mb_options(args),
-                  verbose=not args.quiet)
+                  verbose=not args.quiet, multibody_seeds=mb_seeds, workers=_workers(args))
     figs = {}
     for wind in (12, 18):
         sub = {k: v for k, v in p["runs"].items() if k.startswith(f"{wind}_")}
@@ -406,7 +414,8 @@ def _cmd_paper(args) -> tuple[int, dict]:
                 markdown=None)
     md = paper_markdown(p, figs, rrd.name)
     atomic_write_text(out_dir / "report.md", md)
-    return EXIT_OK, {"cases": p["cases"], "seeds": seeds, "clipped_fraction": p["clipped_fraction"], "duration_s": dur, "multibody": not args.no_multibody,
+    return EXIT_OK, {"cases": p["cases"], "seeds": seeds, "multibody_seeds": p["multibody_seeds"],
+                     "clipped_fraction": p["clipped_fraction"], "duration_s": dur, "multibody": not args.no_multibody,
                      "pitch_deg": pitch, "wall_s": p["wall_s"], "report": str(out_dir / "report.md"), "rrd": str(rrd)}
 
 
@@ -571,6 +580,8 @@ def _build_parser() -> argparse.ArgumentParser:
     va.add_argument("--duration", type=float, default=None, help="simulated time per run [s] (default 600, quick 60)")
     va.add_argument("--out", default="ccatmd-validate", metavar="DIR", help="folder for report.md, validate.rrd, figures")
     va.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    va.add_argument("--workers", type=int, default=None,
+                    help="local processes for the independent multibody runs (default: one per core; 1 = in this process)")
     va.add_argument("--overwrite", action="store_true", help="replace the files of an existing --out folder")
     COMMANDS["validate"] = (_cmd_validate, _print_validate)
     pa = sub.add_parser("paper", help="the paper's case table on both models, ours beside theirs")
@@ -580,6 +591,9 @@ def _build_parser() -> argparse.ArgumentParser:
     pa.add_argument("--duration", type=float, default=600.0, help="simulated time per run [s]")
     pa.add_argument("--pitch", default="0", help="fixed pitch [deg] (default 0: the paper's load level) or 'schedule'")
     pa.add_argument("--no-multibody", action="store_true", help="reduced model only")
+    pa.add_argument("--multibody-seeds", type=int, default=1, help="seeds run on the multibody model too (1..--seeds)")
+    pa.add_argument("--workers", type=int, default=None,
+                    help="local processes for the multibody runs (default: one per core; 1 = in this process)")
     pa.add_argument("--out", default="ccatmd-paper", metavar="DIR")
     pa.add_argument("--quiet", action="store_true")
     pa.add_argument("--overwrite", action="store_true", help="replace the files of an existing --out folder")

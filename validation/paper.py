@@ -51,8 +51,13 @@ def case_metrics(s: dict, none: dict, tmd: dict | None, atmd: dict | None) -> di
 
 
 def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = True, pitch_deg: float | None = 0.0,
-              mb_options=None, verbose: bool = True) -> dict:
+              mb_options=None, verbose: bool = True, multibody_seeds: int = 1, workers: int = 1) -> dict:
+    """The paper's cases on `seeds` seeds (reduced model, both cable models) and on the first
+    `multibody_seeds` of them in the multibody model (independent runs: in parallel on
+    `workers` local processes, validation/parallel.py)."""
     import sys
+
+    from validation.parallel import run_jobs
 
     from reduced_model import simulate as red_sim
     from turbine.loads import make_loads
@@ -66,6 +71,7 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
     runs = {}            # seed 1 results for the recording: label -> model -> result
     loads_by = {}
     clipped = {}
+    mb_jobs = {}
     for seed in range(1, seeds + 1):
         for wind, ti in sorted({(c[3], c[4]) for c in PAPER_CASES}):
             log(f"loads {wind:g} m/s TI {ti:g} seed {seed}")
@@ -86,13 +92,18 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
                 if seed == 1:
                     runs.setdefault(label, {})["reduced" if cab == "consistent" or dev != "ccatmd" else
                                                "reduced_paper_cable"] = r
-            if multibody and seed == 1:
+            if multibody and seed <= multibody_seeds:
+                from multibody_model import MultibodyOptions
                 from multibody_model import simulate as mb_sim
-                log(f"{label}: multibody ({duration_s:g} s)")
-                m = mb_sim(case, replace(mb_options, progress=verbose) if mb_options else None)
+                mbo = mb_options or MultibodyOptions()
+                mb_jobs[(label, seed)] = (mb_sim, (case, replace(mbo, progress=verbose and workers <= 1)), {})
+    if mb_jobs:
+        log(f"{len(mb_jobs)} multibody runs ({duration_s:g} s) on {max(workers, 1)} worker(s)")
+        for (label, seed), m in run_jobs(mb_jobs, workers, progress=verbose, label="multibody").items():
+            if seed == 1:
                 runs[label]["multibody"] = m
-                if not m.failed:
-                    per_seed.setdefault(("multibody", 1), {})[label] = _stats(m)
+            if not m.failed:
+                per_seed.setdefault(("multibody", seed), {})[label] = _stats(m)
     table = []
     for label, dev, tension, wind, ti in PAPER_CASES:
         if dev == "none":
@@ -116,13 +127,15 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
         table.append(row)
     return {"cases": table, "runs": runs, "loads": loads_by.get((12.0, 1)), "seeds": seeds, "duration_s": duration_s,
             "pitch_deg": pitch_deg, "multibody": multibody, "wall_s": time.perf_counter() - t0,
+            "multibody_seeds": min(multibody_seeds, seeds) if multibody else 0, "workers": max(workers, 1),
             "clipped_fraction": {f"{w:g}_seed{s}": c for (w, s), c in clipped.items()}}
 
 
 def paper_markdown(p: dict, figures: dict, recording: str | None) -> str:
     from .report import versions
     out = ["# ccatmd paper: Fitzgerald & Basu (2014) Section 6, reproduced", "",
-           f"{p['seeds']} seed(s) per case for the reduced model, the multibody model on seed 1"
+           f"{p['seeds']} seed(s) per case for the reduced model, the multibody model on "
+           f"{p.get('multibody_seeds', 1)} seed(s)"
            f"{'' if p['multibody'] else ' (not run: --no-multibody)'}; {p['duration_s']:g} s per run, 12.1 rpm, "
            f"pitch {p['pitch_deg'] if p['pitch_deg'] is not None else 'NREL schedule'} deg, stroke-aware LQR. "
            f"Ours: mean ± std over seeds. Wall time {p['wall_s']:.0f} s. Share of wind samples clipped at "
@@ -131,7 +144,7 @@ def paper_markdown(p: dict, figures: dict, recording: str | None) -> str:
         out += [f"Recording: `{recording}`.", ""]
     keys = ("p2p_reduction_pct", "p2p_vs_tmd_pct", "p2p_vs_atmd_pct", "peak_reduction_pct", "std_reduction_pct",
             "out_of_plane_p2p_reduction_pct", "peak_force_N")
-    out += ["| case | quantity | paper | reduced, paper cable | reduced, consistent cable | multibody (seed 1) |",
+    out += ["| case | quantity | paper | reduced, paper cable | reduced, consistent cable | multibody |",
             "|---|---|---|---|---|---|"]
     for row in p["cases"]:
         for k in keys:
