@@ -17,13 +17,11 @@ import math
 import numpy as np
 from scipy.optimize import curve_fit
 
-import exudyn as exu
-
 from turbine.case import Case
 from turbine.devices import make_devices
 
 from .assembly import MultibodyOptions, build_assembly
-from .model import simulate
+from .model import quiet_settings, simulate
 
 __all__ = ["parked_modes", "natural_frequencies", "fit_damped_frequency"]
 
@@ -38,7 +36,7 @@ def parked_modes(turbine, options: MultibodyOptions | None = None, n_modes: int 
     # the pre-roll dashpots are not part of the structure
     for obj in asm.preroll_dashpots + asm.preroll_hub_dashpots:
         asm.mbs.SetObjectParameter(obj, "activeConnector", False)
-    vals, vecs = asm.mbs.ComputeODE2Eigenvalues(exu.SimulationSettings(), useSparseSolver=False,
+    vals, vecs = asm.mbs.ComputeODE2Eigenvalues(quiet_settings(), useSparseSolver=False,
                                                 numberOfEigenvalues=0, convert2Frequencies=True)
     vals = np.asarray(vals)
     vecs = np.asarray(vecs)

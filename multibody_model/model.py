@@ -20,14 +20,14 @@ import exudyn as exu
 
 from turbine.case import Case
 from turbine.constants import RPM_TO_RAD_S
-from turbine.errors import ModelInputError, SolverError
+from turbine.errors import Interrupted, ModelInputError, SolverError, interrupt_signal
 from turbine.result import ACTUATOR_NAMES, DOF_NAMES, UNCONTROLLED_DOF_NAMES, SimulationResult, package_version
 
 from ._exudyn import FAST_BUILD
 from .assembly import Assembly, MultibodyOptions, build_assembly
 from .observe import Observer
 
-__all__ = ["simulate", "MAX_DISPLACEMENT_M", "simulation_settings", "spin_angle"]
+__all__ = ["simulate", "MAX_DISPLACEMENT_M", "simulation_settings", "quiet_settings", "spin_angle"]
 
 MAX_DISPLACEMENT_M = 200.0
 """A displacement above this (three blade lengths) is divergence, not a response."""
@@ -42,9 +42,24 @@ def spin_angle(omega: float, t_pre: float, t_ramp: float) -> float:
     return omega * (0.5 * t_ramp + (t_pre - t_ramp))
 
 
+def quiet_settings() -> exu.SimulationSettings:
+    """Exudyn settings with every file output off (solution, sensors, restart, solver
+    information): a run leaves nothing in the working folder."""
+    ss = exu.SimulationSettings()
+    ss.solution.file.write = False
+    ss.solution.file.writeInitialValues = False
+    ss.solution.sensors.active = False
+    ss.solution.sensors.writePeriod = 1e9
+    ss.solution.restart.write = False
+    ss.solution.solverInformationFileName = ""
+    ss.timeIntegration.verboseMode = 0
+    ss.staticSolver.verboseMode = 0
+    return ss
+
+
 def simulation_settings(dt: float, t_end: float, rho: float, rel_tol: float = 1e-6,
                         abs_tol: float = 1e-3, threads: int = 1) -> exu.SimulationSettings:
-    ss = exu.SimulationSettings()
+    ss = quiet_settings()
     ti = ss.timeIntegration
     ti.numberOfSteps = max(1, int(round(t_end / dt)))
     ti.endTime = t_end
@@ -58,9 +73,7 @@ def simulation_settings(dt: float, t_end: float, rho: float, rel_tol: float = 1e
     ti.newton.modifiedNewtonContractivity = 0.8   # fewer Jacobians (numerical, the main cost)
     ti.newton.maxIterations = 25
     ti.verboseMode = 0
-    ss.solutionSettings.writeSolutionToFile = False
-    ss.solutionSettings.sensorsWritePeriod = 1e9
-    ss.displayComputationTime = True    # fills the solver's timers (nothing is printed at verboseMode 0)
+    ss.show.computationTime = True    # fills the solver's timers (nothing is printed at verboseMode 0)
     ss.show.statistics = False
     ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     return ss
@@ -289,6 +302,9 @@ class _Driver:
     def pre_step(self, mbs, t_solver: float) -> bool:
         t = t_solver - self.t_pre           # case time at the start of the coming step
         self.t_now = t
+        if interrupt_signal() is not None:
+            self.fail_t, self.fail_msg = t, f"interrupted by signal {interrupt_signal()} at t = {t:.3f} s"
+            return False
         qv = self.sd.GetODE2Coordinates(copy=False)
         vv = self.sd.GetODE2Coordinates_t(copy=False)
         if not (np.all(np.isfinite(qv)) and np.all(np.isfinite(vv))):
@@ -388,8 +404,13 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     solver = exu.MainSolverImplicitSecondOrder()
     try:
         done = solver.SolveSystem(mbs, ss)
-    except Exception as e:
+    except BaseException as e:    # incl. the SystemExit a signal handler raises inside the step hook
         done = False
+        if interrupt_signal() is not None:
+            drv.fail_t = mbs.systemData.GetTime() - t_pre
+            drv.fail_msg = f"interrupted by signal {interrupt_signal()} at t = {drv.fail_t:.3f} s"
+        elif not isinstance(e, Exception):
+            raise
         if drv.fail_t is None:
             drv.fail_t = mbs.systemData.GetTime() - t_pre
             drv.fail_msg = f"solver failure at t = {drv.fail_t:.3f} s: {str(e).splitlines()[0] if str(e) else type(e).__name__}"
@@ -403,7 +424,8 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     if opt.progress:
         print("", file=sys.stderr)
     wall = time.perf_counter() - wall0
-    if failed and raise_on_failure:
+    interrupted = interrupt_signal() is not None and drv.fail_msg.startswith("interrupted")
+    if failed and raise_on_failure and not interrupted:
         raise SolverError(drv.fail_msg, float(drv.fail_t))
     t = case.time_s
     n_ok = t.size if not failed else int(np.sum(np.all(np.isfinite(drv.q), axis=1)))
@@ -434,7 +456,7 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     meta["frames"] = dict(t=drv.frames_t[ok_f], blades=drv.frames_blades[ok_f],
                           dampers=drv.frames_dampers[ok_f] if case.devices.has_dampers else None,
                           has_cables=bool(asm.cables))
-    return SimulationResult(
+    result = SimulationResult(
         model="multibody", t=t[:n_ok], q=drv.q[:n_ok, cols].T.copy(), qd=drv.qd[:n_ok, cols].T.copy(),
         dof_names=names, u=drv.u[:n_ok].T.copy() if case.devices.has_dampers else np.zeros((0, n_ok)),
         actuator_names=ACTUATORS if case.devices.has_dampers else (),
@@ -442,3 +464,7 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
         params=dict(device=case.devices.kind, rpm=case.rpm, cable=case.cable_model, dt_s=case.dt_s,
                     duration_s=case.duration_s, n_elements=opt.n_elements, multibody_cable=opt.cable),
         meta=meta, failed=failed, message=drv.fail_msg)
+    if interrupted:
+        result.meta["interrupted"] = True
+        raise Interrupted(drv.fail_msg, interrupt_signal(), result)
+    return result

@@ -56,6 +56,14 @@ BAD_CLI = [
     (["validate", "--duration", "-5", "--out", "v"], "--duration"),
     (["bem", "--wind", "-1"], "wind"),
     (["matrices", "--time", "-1"], "--time"),
+    (["simulate", "--seed", "-1"], "--seed"),
+    (["loads", "--wind", "12", "--seed", "-1", "--duration", "10"], "--seed"),
+    (["validate", "--quick", "--out", "/proc/x"], "/proc/x"),
+    (["simulate", "--model", "multibody", "--elements", "0"], "--elements"),
+    (["simulate", "--model", "multibody", "--elements", "1"], "--elements"),
+    (["simulate", "--model", "multibody", "--elements", "100000"], "--elements"),
+    (["validate", "--workers", "0", "--out", "v"], "--workers"),
+    (["paper", "--seeds", "2", "--multibody-seeds", "3", "--out", "p"], "--multibody-seeds"),
 ]
 
 
@@ -205,3 +213,44 @@ def test_no_pickle_eval_or_open_listeners_in_the_package():
     cli = (ROOT / "validation" / "cli.py").read_text()
     assert '"--bind", "127.0.0.1"' in cli                      # the web viewer
     assert 'host="127.0.0.1"' in (ROOT / "validation" / "sweep.py").read_text()   # the local Dask cluster
+
+
+def test_view_refuses_a_file_that_is_not_a_recording(tmp_path, capsys):
+    f = tmp_path / "notes.rrd"
+    f.write_text("not a recording")
+    assert main(["view", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert "not a Rerun recording" in err and len(err.strip().splitlines()) == 1
+
+
+def test_view_without_a_display_points_to_web(tmp_path, capsys, monkeypatch):
+    f = tmp_path / "run.rrd"
+    f.write_bytes(b"RRF2" + b"\0" * 60)
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    assert main(["view", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert "no display" in err and "--web" in err
+
+
+def test_multibody_commands_leave_the_working_folder_empty(tmp_path):
+    # Exudyn writes solution/ files unless every output is switched off (multibody_model/model.py)
+    env = dict(os.environ)
+    for argv in (["frequencies", "--model", "multibody", "--rpm", "0", "--json"],
+                 ["simulate", "--model", "multibody", "--duration", "1", "--json"]):
+        r = subprocess.run([sys.executable, "-m", "validation.cli", *argv], cwd=tmp_path, env=env,
+                           capture_output=True, text=True, timeout=600)
+        assert r.returncode == 0, r.stderr
+        assert not any(tmp_path.iterdir()), list(tmp_path.rglob("*"))
+
+
+def test_sigterm_stops_a_multibody_run_as_interrupted(tmp_path):
+    p = subprocess.Popen([sys.executable, "-m", "validation.cli", "simulate", "--model", "multibody", "--duration", "600"],
+                         cwd=tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    time.sleep(12.0)
+    p.send_signal(signal.SIGTERM)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 128 + signal.SIGTERM, err
+    assert "interrupted by signal 15" in err, err
+    assert "solver failure" not in err and "PreStepUserFunction" not in err, err
+    assert not any(tmp_path.iterdir())

@@ -3,7 +3,8 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["ModelInputError", "DeckError", "SolverError", "check_range"]
+__all__ = ["ModelInputError", "DeckError", "SolverError", "Interrupted", "request_interrupt", "interrupt_signal",
+           "check_range"]
 
 
 class ModelInputError(ValueError):
@@ -25,6 +26,29 @@ class SolverError(RuntimeError):
     def __init__(self, message: str, time_s: float = math.nan, dof: str = ""):
         self.time_s = time_s
         self.dof = dof
+        super().__init__(message)
+
+
+_INTERRUPT = {"signal": None}
+
+
+def request_interrupt(signum: int) -> None:
+    """Record that the process was asked to stop (a signal handler calls this)."""
+    _INTERRUPT["signal"] = int(signum)
+
+
+def interrupt_signal() -> int | None:
+    """The signal that asked this process to stop, or None."""
+    return _INTERRUPT["signal"]
+
+
+class Interrupted(RuntimeError):
+    """A run stopped because the process was asked to (SIGTERM, SIGINT), not because it failed;
+    result holds what was computed, marked interrupted."""
+
+    def __init__(self, message: str, signum: int, result=None):
+        self.signum = signum
+        self.result = result
         super().__init__(message)
 
 

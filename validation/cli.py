@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 from pathlib import Path
 
@@ -16,7 +17,7 @@ import numpy as np
 from turbine.constants import (MAX_ROTOR_SPEED_RPM, NREL_TOWER_FA_HZ, NREL_TOWER_SS_HZ,
                                PAPER_BLADE_IN_PLANE_HZ, PAPER_BLADE_OUT_OF_PLANE_HZ,
                                PAPER_ROTOR_SPEED_RPM)
-from turbine.errors import ModelInputError, SolverError, check_range
+from turbine.errors import Interrupted, ModelInputError, SolverError, check_range
 
 __all__ = ["main"]
 
@@ -49,8 +50,15 @@ def _turbine(args):
 
 def _mb_options(args, progress: bool = False):
     from multibody_model import MultibodyOptions
-    return MultibodyOptions(n_elements=getattr(args, "elements", None) or MultibodyOptions.n_elements,
+    n_el = getattr(args, "elements", None)
+    n_el = MultibodyOptions.n_elements if n_el is None else int(check_range("--elements", n_el, 4, 400))
+    return MultibodyOptions(n_elements=n_el,
                             cable=getattr(args, "mb_cable", "steel"), progress=progress)
+
+
+def _seed(args) -> int:
+    """--seed: a non-negative integer below 2^32 (numpy's seed range)."""
+    return int(check_range("--seed", getattr(args, "seed", 1), 0, 2**32 - 1))
 
 
 def _rpm(args) -> float:
@@ -169,7 +177,7 @@ def _cmd_loads(args) -> tuple[int, dict]:
     wind = args.wind if fld is None or args.wind is not None else fld.mean_wind_m_s
     if wind is None:
         raise ModelInputError("--wind is required (or --bts FILE)")
-    L = make_loads(tb, wind, args.ti, args.seed, args.duration, args.dt, _rpm(args), args.pitch,
+    L = make_loads(tb, wind, args.ti, _seed(args), args.duration, args.dt, _rpm(args), args.pitch,
                    field_=fld, n_grid=args.grid, shear_exponent=args.shear,
                    allow_beyond_cut_out=args.allow_beyond_cut_out)
     wall = _time.perf_counter() - t0
@@ -210,7 +218,7 @@ def _run_options(args):
                                                 "Hz", lo_open=True))
     return RunOptions(
         device=args.device, tension_n=args.tension, wind_m_s=getattr(args, "wind", 12.0),
-        ti=getattr(args, "ti", 0.1), seed=getattr(args, "seed", 1),
+        ti=getattr(args, "ti", 0.1), seed=_seed(args),
         duration_s=getattr(args, "duration", 600.0), dt_s=getattr(args, "dt", 0.01), rpm=_rpm(args),
         pitch_deg=getattr(args, "pitch", None), cable=args.cable, design=args.design,
         weights=args.weights, tuning=args.tuning, rotation_corrected=args.rotation_corrected,
@@ -316,7 +324,10 @@ def _out_dir(args) -> Path:
         raise ModelInputError(f"--out {out}: exists and is not a folder")
     if out.is_dir() and any(out.iterdir()) and not getattr(args, "overwrite", False):
         raise ModelInputError(f"--out {out}: the folder exists and is not empty; pass --overwrite to replace its files")
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise ModelInputError(f"--out {out}: cannot create the folder ({e.strerror or type(e).__name__})") from None
     from validation.output import check_writable
     check_writable(out / "report.md")
     return out
@@ -331,11 +342,12 @@ def _cmd_validate(args) -> tuple[int, dict]:
     plan = ValidationPlan.quick() if args.quick else ValidationPlan()
     if args.duration is not None:
         plan = _replace_plan(plan, duration_s=check_range("--duration", args.duration, 10.0, 3600.0, "s"))
-    plan = _replace_plan(plan, seed=args.seed, rpm=_rpm(args))
+    plan = _replace_plan(plan, seed=_seed(args), rpm=_rpm(args))
     mbo = _mb_options(args)
     tb = _turbine(args)
+    workers = _workers(args)
     out_dir = _out_dir(args)
-    v = run_validation(tb, plan, mbo, verbose=not args.quiet, workers=_workers(args))
+    v = run_validation(tb, plan, mbo, verbose=not args.quiet, workers=workers)
     figs = {}
     for name, fn in (("in_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_in", "blade 1 in-plane tip: reduced vs multibody")),
                      ("out_of_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_out", "blade 1 out-of-plane tip")),
@@ -395,10 +407,11 @@ def _cmd_paper(args) -> tuple[int, dict]:
     except ValueError:
         raise ModelInputError(f"--pitch = {args.pitch!r} is not a number or 'schedule'") from None
     tb = _turbine(args)
-    out_dir = _out_dir(args)
     mb_seeds = int(check_range("--multibody-seeds", args.multibody_seeds, 1, seeds))
+    workers = _workers(args)
+    out_dir = _out_dir(args)
     p = run_paper(tb, seeds, dur, multibody=not args.no_multibody, pitch_deg=pitch, mb_options=_mb_options(args),
-                  verbose=not args.quiet, multibody_seeds=mb_seeds, workers=_workers(args))
+                  verbose=not args.quiet, multibody_seeds=mb_seeds, workers=workers)
     figs = {}
     for wind in (12, 18):
         sub = {k: v for k, v in p["runs"].items() if k.startswith(f"{wind}_")}
@@ -482,6 +495,13 @@ def _cmd_view(args) -> tuple[int, dict]:
     p = Path(args.file)
     if not p.is_file():
         raise ModelInputError(f"FILE {p}: no such recording")
+    with open(p, "rb") as f:
+        head = f.read(4)
+    if head != RRD_MAGIC:
+        raise ModelInputError(f"FILE {p}: not a Rerun recording (an .rrd file starts with {RRD_MAGIC!r}, this one with {head!r})")
+    if not args.web and sys.platform.startswith("linux") and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise ModelInputError("no display (DISPLAY and WAYLAND_DISPLAY are unset): the native viewer cannot open a "
+                              f"window; use `ccatmd view {p} --web` and open the printed address in a browser")
     from .recording import rerun_executable
     exe = rerun_executable()
     if exe is None:
@@ -492,6 +512,10 @@ def _cmd_view(args) -> tuple[int, dict]:
         print(f"ccatmd view: web viewer on http://127.0.0.1:{args.port}", file=sys.stderr)
     code = subprocess.call(cmd)
     return (EXIT_OK if code == 0 else EXIT_CHECK_FAILED), {"file": str(p), "web": bool(args.web), "exit": code}
+
+
+RRD_MAGIC = b"RRF2"
+"""The first bytes of a Rerun 0.41 recording file."""
 
 
 def _print_view(out):
@@ -640,7 +664,10 @@ def _jsonable(o):
 
 
 def _terminate(signum, frame):
-    # unwinds through atomic_path, which removes its temporary file: nothing half-written stays
+    # unwinds through atomic_path, which removes its temporary file: nothing half-written stays;
+    # a multibody run in progress sees the request at its next step and reports itself interrupted
+    from turbine.errors import request_interrupt
+    request_interrupt(signum)
     raise SystemExit(128 + signum)
 
 
@@ -664,6 +691,9 @@ def main(argv=None) -> int:
     except SolverError as e:
         print(f"ccatmd: solver failure: {e}", file=sys.stderr)
         return EXIT_CHECK_FAILED
+    except Interrupted as e:
+        print(f"ccatmd: {e}", file=sys.stderr)
+        return 128 + e.signum
     if getattr(args, "json", False):
         sys.stdout.write(json.dumps(_jsonable(out), allow_nan=False) + "\n")
     else:
