@@ -52,9 +52,11 @@ class MultibodyOptions:
     spin_up_s: float = 10.0               # smooth ramp of the rotor speed before t = 0
     settle_s: float = 10.0                # at speed, loads held at their t = 0 values
     spectral_radius: float = 0.8          # generalized-alpha rho_inf
-    newton_rel_tol: float = 1e-4        # tip motions within 4e-6 m of a 1e-9 / 1e-5 run (benchmarks)
-    newton_abs_tol: float = 1e-1
+    newton_rel_tol: float = 3e-4        # with 0.3: tip in-plane std within 0.01 % of 1e-4 / 0.1 (benchmarks/README.md)
+    newton_abs_tol: float = 3e-1
     threads: int = 1
+    step_multiple: int = 2                # solver step = step_multiple x the case's dt (states Hermite-interpolated
+                                          # between); 2: in-plane tip correlation 0.99992, std -0.25 % vs 1 (benchmarks)
     load_jacobian: str = "zero"           # 'zero' (declared) or 'numerical' (Exudyn's default, before issue 13)
     damping_scale: float = 1.0
     progress: bool = False
@@ -64,6 +66,8 @@ class MultibodyOptions:
             raise ModelInputError(f"n_elements = {self.n_elements} is outside 4..400")
         if self.cable not in CABLE_KINDS:
             raise ModelInputError(f"cable = {self.cable!r} is not one of {', '.join(CABLE_KINDS)}")
+        if self.step_multiple not in (1, 2, 3, 4):
+            raise ModelInputError(f"step_multiple = {self.step_multiple} is not one of 1, 2, 3, 4")
         if self.load_jacobian not in ("zero", "numerical"):
             raise ModelInputError(f"load_jacobian = {self.load_jacobian!r} is not one of zero, numerical")
         if not 0.0 <= self.spectral_radius <= 1.0:

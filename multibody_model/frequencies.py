@@ -109,7 +109,9 @@ def natural_frequencies(turbine, rpm: float, options: MultibodyOptions | None = 
             out[f"{g}_all_hz"] = f
         return out
     from dataclasses import replace
-    opt = replace(opt, spin_up_s=min(opt.spin_up_s, 8.0), settle_s=min(opt.settle_s, 6.0))
+    # the free decay integrates at the case's dt (0.01 s): generalized-alpha's period error at
+    # a 0.02 s step would be about 0.1 % of the in-plane frequency
+    opt = replace(opt, spin_up_s=min(opt.spin_up_s, 8.0), settle_s=min(opt.settle_s, 6.0), step_multiple=1)
     case = Case(turbine, make_devices("none", turbine), rpm=rpm, duration_s=decay_s, gravity=False)
     res = simulate(case, opt, q_pulse=dict(blade_in=2e4, blade_out=2e4, duration_s=0.1, pattern=(1.0, 0.4, -0.7)))
     if res.failed:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 import sys
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -94,6 +95,8 @@ class _Driver:
         self.t_pre = t_pre
         self.omega = case.rpm * RPM_TO_RAD_S
         self.dt = case.dt_s
+        self.m = options.step_multiple
+        self.h = self.dt * self.m          # the solver's step [s]; states recorded every m samples
         self.n = case.n_steps
         n_t = self.n + 1
         self.dev = case.devices
@@ -174,7 +177,7 @@ class _Driver:
         self.t_init_tension = None
         self.pulse = None
         self._pulse_on = False
-        self.frame_every = max(1, int(round(0.1 / self.dt)))       # 10 frames per second
+        self.frame_every = self.m * max(1, int(round(0.1 / self.dt / self.m)))       # about 10 frames per second
         n_f = self.n // self.frame_every + 1
         self.frames_t = np.full(n_f, np.nan)
         self.frames_blades = np.zeros((n_f, 3, asm.blade_coord.shape[1], 3))
@@ -330,9 +333,9 @@ class _Driver:
         else:
             if self.cable_len_ref is not None and t > -self.opt.settle_s:
                 self._calibrate_cables(tension, 0.02)
-            self._preroll_damping(t + self.dt)
+            self._preroll_damping(t + self.h)
         # the rotor angle at the end of the coming step (spin-up before t = 0)
-        t1 = t + self.dt
+        t1 = t + self.h
         turned = self.turned(t1)
         mbs.SetObjectParameter(self.asm.hub_drive, "offset", -turned)
         self._set_loads(int(round(t1 / self.dt)) if t1 > 0 else 0, self.asm.psi_start + turned)
@@ -364,6 +367,29 @@ class _Driver:
         self.tension[k] = tension
         self.cable_force[k] = fc
 
+    def fill_between_steps(self):
+        """With step_multiple m > 1 the states exist every m samples: cubic Hermite interpolation
+        of q from q, q' at the step ends (q' by the Hermite derivative), linear for forces and
+        tensions, onto the case's sample times."""
+        m = self.m
+        if m == 1:
+            return
+        k_end = self.n
+        while k_end > 0 and not np.all(np.isfinite(self.q[k_end])):
+            k_end -= m
+        h = self.h
+        for k0 in range(0, k_end, m):
+            k1 = k0 + m
+            q0, q1, v0, v1 = self.q[k0], self.q[k1], self.qd[k0], self.qd[k1]
+            for j in range(1, m):
+                s = j / m
+                h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+                d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
+                self.q[k0 + j] = h00 * q0 + h10 * h * v0 + h01 * q1 + h11 * h * v1
+                self.qd[k0 + j] = (d00 * q0 + d01 * q1) / h + d10 * v0 + d11 * v1
+                for arr in (self.u, self.tension, self.cable_force):
+                    arr[k0 + j] = (1 - s) * arr[k0] + s * arr[k1]
+
     def finish(self):
         """Record the final state (after the last step)."""
         qv = self.sd.GetODE2Coordinates(copy=False)
@@ -387,6 +413,9 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     opt = options or MultibodyOptions()
     omega = case.rpm * RPM_TO_RAD_S
     t_pre = opt.spin_up_s + opt.settle_s
+    m_req = opt.step_multiple
+    if case.n_steps % m_req or abs(t_pre / (case.dt_s * m_req) - round(t_pre / (case.dt_s * m_req))) > 1e-9:
+        opt = replace(opt, step_multiple=1)     # the run or the pre-roll is not a whole number of long steps
     psi_start = case.azimuth0_rad - spin_angle(omega, t_pre, opt.spin_up_s)
     r_st = case.loads.distributed["r_m"] if case.loads is not None and case.loads.distributed else None
     asm = build_assembly(case.turbine, case.devices, psi_start=psi_start, options=opt,
@@ -397,7 +426,7 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     drv.t_now = -t_pre
     drv._set_loads(0, psi_start)
     mbs.SetPreStepUserFunction(drv.pre_step)
-    ss = simulation_settings(case.dt_s, t_pre + case.duration_s, opt.spectral_radius, opt.newton_rel_tol,
+    ss = simulation_settings(case.dt_s * opt.step_multiple, t_pre + case.duration_s, opt.spectral_radius, opt.newton_rel_tol,
                              opt.newton_abs_tol, opt.threads)
     drv.pulse = q_pulse
     failed = False
@@ -419,8 +448,10 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
         drv.fail_msg = f"solver stopped at t = {drv.fail_t:.3f} s (Newton did not converge)"
     if drv.fail_t is None:
         drv.finish()
+        drv.fill_between_steps()
     else:
         failed = True
+        drv.fill_between_steps()
     if opt.progress:
         print("", file=sys.stderr)
     wall = time.perf_counter() - wall0
@@ -432,6 +463,7 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     names = DOF_NAMES if case.devices.has_dampers else UNCONTROLLED
     cols = [DOF_NAMES.index(n) for n in names]
     meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), n_elements=opt.n_elements,
+                solver_step_s=case.dt_s * opt.step_multiple,
                 version=package_version(), exudyn_build="fast" if FAST_BUILD else "checked",
                 cable_model_multibody=opt.cable if case.devices.has_cables else None, pre_roll_s=t_pre)
     if case.devices.has_dampers:
