@@ -1,10 +1,15 @@
-"""Benchmark: 600 s of the full multibody CCATMD model (12 m/s, TI 10 %, 200 kN, steel cables,
-aero loads at the blade nodes and the stroke-aware LQR in the loop, dt = 0.01 s).
+"""Benchmark: 600 s of the full multibody CCATMD model (12 m/s, TI 10 %, 200 kN steel cables,
+aero loads at the blade nodes and the stroke-aware LQR in the loop; the issue-5 case).
 
-Goal (issue: the multibody model): >= 10x faster than real time (<= 60 s wall). The element
-count stays at the frequency-converged default (24 per blade). Baseline in the same process:
-the reduced model on the same case, for the ratio. Reports the solver's own time breakdown.
-Run:  python benchmarks/bench_multibody.py [--duration S] [--repeats N] [--json FILE]
+Issue 13's goal: >= 3x faster than the code of 2026-12-16 (commit 9664acd), same machine, same
+minute, with the fidelity unchanged (in-plane tip correlation >= 0.999, std within 0.5 %).
+Each configuration runs in its own fresh process, one after the other:
+- today_commit: the code of 9664acd itself, checked out into a temporary git worktree (--baseline-commit);
+- today_settings: this code with today's settings (Exudyn's checked build, the load carrier's
+  numerical Jacobian, a 0.01 s step, Newton 1e-4 / 0.1): the fidelity reference (same physics);
+- new: this code's defaults (fast build, declared zero Jacobian, 0.02 s step, Newton 3e-4 / 0.3);
+- new_checked: the defaults in the checked build, for Exudyn's timers (the fast build has none).
+Run:  python benchmarks/bench_multibody.py [--duration S] [--json FILE] [--skip-commit]
 """
 from __future__ import annotations
 
@@ -12,53 +17,87 @@ import argparse
 import json
 import os
 import platform
-import statistics
+import subprocess
+import sys
+import tempfile
 import time
+from pathlib import Path
 
-from multibody_model import MultibodyOptions, simulate as mb_simulate
-from reduced_model import simulate as red_simulate
+ROOT = Path(__file__).resolve().parents[1]
+BASELINE_COMMIT = "9664acd"
+
+_CHILD = r"""
+import json, sys, time
+import numpy as np
+from multibody_model import MultibodyOptions, simulate
 from turbine import load_turbine
 from validation.runs import RunOptions, build_case
+cfg = json.loads(sys.argv[1])
+tb = load_turbine()
+case, _, _ = build_case(tb, RunOptions(device="ccatmd", tension_n=200e3, cable="consistent",
+                                       duration_s=cfg["duration"]))
+opt = MultibodyOptions(**cfg.get("options", {}))
+t0 = time.perf_counter()
+r = simulate(case, opt)
+wall = time.perf_counter() - t0
+assert not r.failed, r.message
+s = r.meta["solver"]
+np.savez(cfg["npz"], q1_in=r.dof("q1_in"), d1=r.dof("d1"), tension=r.cable_tension[0])
+print(json.dumps(dict(wall_s=wall, steps=s["steps"], newton_iterations=s["newton_iterations"],
+                      jacobians=s["jacobians"], timers_s=s["time_s"], build=r.meta.get("exudyn_build", "checked"),
+                      solver_step_s=r.meta.get("solver_step_s", case.dt_s))))
+"""
+
+TODAY_SETTINGS = dict(load_jacobian="numerical", step_multiple=1, newton_rel_tol=1e-4, newton_abs_tol=1e-1)
+
+
+def _run(pythonpath: Path, cfg: dict, fast: bool) -> dict:
+    env = dict(os.environ, PYTHONPATH=str(pythonpath), CCATMD_EXUDYN_FAST="1" if fast else "0")
+    r = subprocess.run([sys.executable, "-c", _CHILD, json.dumps(cfg)], env=env, capture_output=True, text=True,
+                       cwd=tempfile.gettempdir())
+    if r.returncode != 0:
+        raise RuntimeError(r.stderr[-2000:])
+    return json.loads(r.stdout.strip().splitlines()[-1])
 
 
 def main():
+    import numpy as np
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=600.0)
-    ap.add_argument("--repeats", type=int, default=1)
-    ap.add_argument("--elements", type=int, default=MultibodyOptions.n_elements)
     ap.add_argument("--json", default=None)
+    ap.add_argument("--skip-commit", action="store_true", help="do not time the checked-out commit of today")
+    ap.add_argument("--baseline-commit", default=BASELINE_COMMIT)
     a = ap.parse_args()
-    tb = load_turbine()
-    case, _, _ = build_case(tb, RunOptions(device="ccatmd", tension_n=200e3, cable="consistent",
-                                           duration_s=a.duration))
-    red = []
-    for _ in range(5):
-        t0 = time.perf_counter()
-        red_simulate(case)
-        red.append(time.perf_counter() - t0)
-    walls, metas = [], []
-    opt = MultibodyOptions(n_elements=a.elements)
-    for _ in range(a.repeats):
-        t0 = time.perf_counter()
-        r = mb_simulate(case, opt)
-        walls.append(time.perf_counter() - t0)
-        metas.append(r.meta)
-        assert not r.failed, r.message
-    m = metas[-1]
-    s = m["solver"]
-    total_sim = a.duration + m["pre_roll_s"]
+    tmp = Path(tempfile.mkdtemp(prefix="ccatmd-bench-"))
+    runs = {}
+    plan = [("today_settings", ROOT, dict(options=TODAY_SETTINGS), False),
+            ("new", ROOT, dict(options={}), True),
+            ("new_checked", ROOT, dict(options={}), False)]
+    wt = None
+    if not a.skip_commit:
+        wt = tmp / "baseline"
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "add", "--detach", str(wt), a.baseline_commit],
+                       check=True, capture_output=True)
+        plan.insert(0, ("today_commit", wt, dict(options={}), False))
+    try:
+        for name, path, cfg, fast in plan:
+            cfg = dict(cfg, duration=a.duration, npz=str(tmp / f"{name}.npz"))
+            runs[name] = _run(path, cfg, fast)
+            print(f"{name}: {runs[name]['wall_s']:.1f} s", file=sys.stderr, flush=True)
+    finally:
+        if wt is not None:
+            subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)], capture_output=True)
+    ref = np.load(tmp / "today_settings.npz")
+    new = np.load(tmp / "new.npz")
+    fid = {k: dict(correlation=float(np.corrcoef(ref[k], new[k])[0, 1]), std_ratio=float(np.std(new[k]) / np.std(ref[k])))
+           for k in ("q1_in", "d1", "tension")}
+    base = runs.get("today_commit", runs["today_settings"])["wall_s"]
     out = dict(machine=f"{platform.node()} {platform.processor() or platform.machine()} ({os.cpu_count()} cores)",
-               date=time.strftime("%Y-%m-%d"), duration_s=a.duration, pre_roll_s=m["pre_roll_s"],
-               n_elements=a.elements, coordinates=None,
-               multibody_wall_median_s=statistics.median(walls), multibody_walls_s=walls,
-               real_time_factor=a.duration / statistics.median(walls),
-               reduced_wall_median_s=statistics.median(red),
-               ratio_multibody_over_reduced=statistics.median(walls) / statistics.median(red),
-               ms_per_step=1e3 * statistics.median(walls) / (total_sim / case.dt_s),
-               newton_iterations_per_step=s["newton_iterations"] / s["steps"],
-               jacobians=s["jacobians"], steps=s["steps"],
-               solver_time_s=s["time_s"],
-               python_hook_share=s["time_s"]["python"] / s["time_s"]["total"])
+               date=time.strftime("%Y-%m-%d %H:%M"), duration_s=a.duration, runs=runs,
+               speedup_vs_today_commit=(runs["today_commit"]["wall_s"] / runs["new"]["wall_s"]) if "today_commit" in runs else None,
+               speedup_vs_today_settings=runs["today_settings"]["wall_s"] / runs["new"]["wall_s"],
+               real_time_factor_new=a.duration / runs["new"]["wall_s"], real_time_factor_today=a.duration / base,
+               fidelity_new_vs_today_settings=fid)
     print(json.dumps(out, indent=1))
     if a.json:
         with open(a.json, "w") as f:

@@ -28,13 +28,18 @@ def test_every_check_has_value_reference_tolerance_and_verdict(short_validation)
     for c in v["checks"]:
         d = c.as_dict()
         assert d["value"] is not None and d["tolerance"] is not None and isinstance(d["passed"], bool)
-        assert c.reason          # each tolerance carries its reason
+        assert c.reason and c.source     # each tolerance carries its reason and where it comes from
     for needed in ("frequency.models_agree.parked.blade_in_plane", "frequency.reduced.parked.blade_in_plane",
                    "frequency.multibody.parked.blade_in_plane", "response.none.in_plane_std",
                    "response.none.in_plane_correlation", "control.ccatmd200.in_plane_p2p_reduction",
-                   "stroke.ccatmd200.multibody", "cable.ccatmd200.initial_tension"):
+                   "stroke.ccatmd200.multibody"):
         assert needed in names
-    assert v["passed"] == all(c.passed for c in v["checks"])
+    # calibrations (true by construction) are records, not checks
+    cal = {c["name"]: c for c in v["calibrations"]}
+    assert "cable.ccatmd200.initial_tension" in cal and "cable.ccatmd200.initial_tension" not in names
+    assert "frequency.reduced.parked.tower_side_side" in cal
+    assert not any(n.startswith("frequency.") and n.endswith("tower_side_side") and "models_agree" not in n for n in names)
+    assert v["passed"] == all(c.passed or c.indicative for c in v["checks"])
 
 
 def test_the_1_06_hz_check_passes_for_both_models(short_validation):
@@ -43,8 +48,6 @@ def test_the_1_06_hz_check_passes_for_both_models(short_validation):
         c = by[f"frequency.{m}.parked.blade_in_plane"]
         assert c.passed and abs(c.value / 1.0606 - 1) <= 0.05
     assert by["frequency.models_agree.parked.blade_in_plane"].passed
-    # the initial cable tension is T_cab in the multibody
-    assert by["cable.ccatmd200.initial_tension"].passed
 
 
 def test_recording_holds_the_simulated_arrays_and_the_layout(short_validation, tmp_path):
@@ -132,7 +135,6 @@ def test_full_validation_600_s(nrel):
         assert by[f"frequency.{m}.parked.blade_in_plane"].passed
     assert by["frequency.models_agree.parked.blade_in_plane"].passed
     for lab in ("ccatmd100", "ccatmd200"):
-        assert by[f"cable.{lab}.initial_tension"].passed
         assert not v["runs"][lab]["multibody"].failed
     names = {f["name"] for f in v["findings"]}
     assert "frequency_gap_vs_bandwidth" in names and "cable.ccatmd200.which_reduced_cable_model" in names

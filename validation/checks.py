@@ -22,27 +22,42 @@ from turbine.constants import (NREL_BLADE_DAMPING_RATIO, NREL_TOWER_FA_HZ, NREL_
 
 __all__ = ["Check", "TOLERANCES", "run_validation", "response_metrics", "reduction_percent"]
 
-# --- tolerances: (value, one-line reason) ---------------------------------------------------
+# --- tolerances: (value, one-line reason, where the number comes from) --------------------------
+# source: "issue N" (a bound an issue set), an outside reference, or "chosen" (ours; "after
+# seeing results" where it was set after the numbers were known).
 TOLERANCES = {
-    "freq_vs_paper": (0.05, "the paper's Table 1 frequencies come from its own mode shapes; 5 % is the issue's bound"),
-    "freq_vs_nrel_tower": (0.03, "kn is tuned to NREL Table 9-1; 3 % allows the blade-tower coupling"),
-    "freq_models_in_plane": (0.01, "the 1.06 Hz check: both models must place the in-plane mode within 1 %"),
-    "freq_models_out_of_plane": (0.02, "flap: the assumed shape stiffens the reduced model; 2 % is a Rayleigh-Ritz error"),
-    "freq_models_tower": (0.01, "one Mn, kn definition shared by both models"),
-    "stiffening_points": (1.0, "centrifugal stiffening 0 -> 12.1 rpm, in percentage points"),
-    "std_in_plane": (0.05, "the issue's bound on the uncontrolled in-plane tip std"),
-    "std_out_of_plane": (0.10, "flap has no aerodynamic damping here (one-way loads); its resonant part is sensitive"),
-    "correlation": (0.98, "the issue's bound on the time-series correlation"),
-    "peak_1p": (0.10, "the 1P (gravity + shear) amplitude is quasi-static: 10 %"),
-    "mode_peak_hz": (0.01, "the in-plane spectral peak must sit within 1 % in both models"),
-    "reduction_points": (5.0, "the issue's bound on the difference of the reductions, percentage points"),
-    "stroke_margin": (1.0, "the damper stroke must stay within the limit (ratio <= 1)"),
-    "tension_constancy": (0.10, "the reduced model assumes a constant tension; +-10 % of T_cab"),
-    "initial_tension": (0.01, "the cable tension at t = 0 equals T_cab within 1 %"),
-    "mean_in_plane": (0.05, "issue 11: the two models' mean in-plane tip deflections within 5 % of each other"),
-    "mean_in_plane_sign": (0.0, "issue 11 (turbine/frames.py): thrust and pT both push the tip toward the leading "
-                                "edge, so the mean in-plane deflection is positive"),
+    "freq_vs_paper": (0.05, "the paper's Table 1 frequencies come from its own mode shapes", "issue 6"),
+    "freq_models_in_plane": (0.01, "the 1.06 Hz check: both models must place the in-plane mode within 1 %", "issue 6"),
+    "freq_models_out_of_plane": (0.02, "flap: the assumed shape stiffens the reduced model (a Rayleigh-Ritz error)",
+                                 "chosen after seeing results (issue 6)"),
+    "freq_models_tower": (0.01, "one Mn, kn definition shared by both models", "chosen (issue 6)"),
+    "stiffening_relative": (0.20, "centrifugal stiffening 0 -> rated rpm: the two models' percentages within 20 % of "
+                                  "each other, or 0.1 point (the free-decay fit's resolution) where that is larger",
+                            "chosen (issue 15 asked for a relative criterion)"),
+    "std_in_plane": (0.05, "the uncontrolled in-plane tip std", "issue 6"),
+    "std_out_of_plane": (0.10, "flap has no aerodynamic damping with one-way loads; its resonant part is sensitive",
+                         "chosen after seeing results (issue 6)"),
+    "correlation": (0.98, "the time-series correlation of the in-plane tip", "issue 6"),
+    "peak_1p": (0.10, "the 1P (gravity + shear) amplitude is quasi-static", "chosen (issue 6)"),
+    "mode_peak_hz": (0.01, "the in-plane spectral peak (interpolated) within 1 % in both models", "issue 6"),
+    "reduction_relative": (0.20, "a device's reduction in the reduced model within 20 % of the multibody's, or 2 "
+                                 "points where that is larger (both models see the same loads, so the seed's scatter "
+                                 "largely cancels)", "chosen (issue 15 asked for a relative criterion)"),
+    "stroke_margin": (1.0, "the damper stroke stays within the limit (ratio <= 1) on loads the controller was not "
+                           "designed on", "the blade's chord (MODEL.md §5, Section 6.1)"),
+    "tension_constancy": (0.10, "the reduced model assumes a constant tension: +-10 % of T_cab", "chosen (issue 6)"),
+    "mean_in_plane": (0.05, "the two models' mean in-plane tip deflections", "issue 11"),
+    "mean_in_plane_sign": (0.0, "thrust and pT both push the tip toward the leading edge (turbine/frames.py), so the "
+                                "mean in-plane deflection is positive", "issue 11"),
 }
+
+STATISTICAL_PREFIXES = ("response.", "control.", "stroke.", "cable.")
+"""Checks on statistics of a turbulent record: on a record shorter than FULL_RECORD_S (--quick)
+they are reported as indicative and not counted in the verdict. With 0.5 % damping the in-plane
+mode's correlation time is 1/(zeta omega) = 30 s, so a 60 s record holds about one independent
+sample of its resonant response: its std scatters by tens of percent between realizations."""
+
+FULL_RECORD_S = 600.0
 
 
 @dataclass
@@ -56,6 +71,8 @@ class Check:
     unit: str = ""
     reason: str = ""
     note: str = ""
+    source: str = ""
+    indicative: bool = False    # reported, not counted in the verdict (a statistic of too short a record)
 
     def as_dict(self):
         d = asdict(self)
@@ -66,27 +83,35 @@ class Check:
 
 
 def _rel(name, value, ref, tol_key, unit="", note=""):
-    tol, why = TOLERANCES[tol_key]
+    tol, why, src = TOLERANCES[tol_key]
     ok = bool(np.isfinite(value) and abs(value / ref - 1.0) <= tol)
-    return Check(name, float(value), float(ref), tol, ok, "rel", unit, why, note)
+    return Check(name, float(value), float(ref), tol, ok, "rel", unit, why, note, src)
+
+
+def _rel_floor(name, value, ref, tol_key, floor, unit="", note=""):
+    """|value - ref| <= max(tol |ref|, floor): relative, with an absolute floor near zero."""
+    tol, why, src = TOLERANCES[tol_key]
+    ok = bool(np.isfinite(value) and abs(value - ref) <= max(tol * abs(ref), floor))
+    return Check(name, float(value), float(ref), tol, ok, "rel_floor", unit, why,
+                 (note + "; " if note else "") + f"floor {floor:g} {unit}".rstrip(), src)
 
 
 def _abs(name, value, ref, tol_key, unit="", note=""):
-    tol, why = TOLERANCES[tol_key]
+    tol, why, src = TOLERANCES[tol_key]
     ok = bool(np.isfinite(value) and abs(value - ref) <= tol)
-    return Check(name, float(value), float(ref), tol, ok, "abs", unit, why, note)
+    return Check(name, float(value), float(ref), tol, ok, "abs", unit, why, note, src)
 
 
 def _min(name, value, tol_key, unit="", note="", ref=None):
-    tol, why = TOLERANCES[tol_key]
+    tol, why, src = TOLERANCES[tol_key]
     ok = bool(np.isfinite(value) and value >= tol)
-    return Check(name, float(value), float(tol if ref is None else ref), tol, ok, "min", unit, why, note)
+    return Check(name, float(value), float(tol if ref is None else ref), tol, ok, "min", unit, why, note, src)
 
 
 def _max(name, value, tol_key, unit="", note="", ref=None):
-    tol, why = TOLERANCES[tol_key]
+    tol, why, src = TOLERANCES[tol_key]
     ok = bool(np.isfinite(value) and value <= tol)
-    return Check(name, float(value), float(tol if ref is None else ref), tol, ok, "max", unit, why, note)
+    return Check(name, float(value), float(tol if ref is None else ref), tol, ok, "max", unit, why, note, src)
 
 
 # --- metrics --------------------------------------------------------------------------------
@@ -100,6 +125,24 @@ def _spectrum(x, dt):
     return f, amp
 
 
+def peak_frequency(x, dt: float, f_lo: float, f_hi: float) -> float:
+    """Frequency [Hz] of the largest spectral peak of x in [f_lo, f_hi]: Hann window, zero-padded
+    to 8x the next power of two, refined by a parabola through the log amplitudes of the peak bin
+    and its neighbours (the raw bin of a 60 s record is 17 mHz, 1.5 % of 1.1 Hz)."""
+    x = np.asarray(x, float) - np.mean(x)
+    nfft = 8 * int(2 ** math.ceil(math.log2(x.size)))
+    a = np.abs(np.fft.rfft(x * np.hanning(x.size), nfft))
+    f = np.fft.rfftfreq(nfft, dt)
+    idx = np.flatnonzero((f >= f_lo) & (f <= f_hi))
+    k = idx[np.argmax(a[idx])]
+    if 0 < k < a.size - 1 and np.all(a[k - 1:k + 2] > 0):
+        l0, l1, l2 = np.log(a[k - 1:k + 2])
+        den = l0 - 2 * l1 + l2
+        shift = 0.5 * (l0 - l2) / den if den != 0 else 0.0
+        return float(f[k] + np.clip(shift, -0.5, 0.5) * (f[1] - f[0]))
+    return float(f[k])
+
+
 def response_metrics(res, rpm: float, blade: int = 1) -> dict:
     """Statistics of blade `blade`'s tip (in- and out-of-plane): std, peak, p2p, mean, the 1P
     amplitude and the in-plane spectral peak frequency (0.8-1.4 Hz), high-frequency std (> 2 Hz)."""
@@ -110,8 +153,7 @@ def response_metrics(res, rpm: float, blade: int = 1) -> dict:
         x = res.dof(name)
         f, a = _spectrum(x, dt)
         k1 = np.argmin(np.abs(f - f1p))
-        band = (f > 0.8) & (f < 1.4) if key == "in_plane" else (f > 0.55) & (f < 0.95)
-        pk = f[band][np.argmax(a[band])]
+        pk = peak_frequency(x, dt, *((0.8, 1.4) if key == "in_plane" else (0.55, 0.95)))
         X = np.fft.rfft(x - x.mean())
         hi = np.fft.irfft(X * (np.fft.rfftfreq(x.size, dt) > 2.0), x.size)
         out[key] = {"std": float(np.std(x)), "peak": float(np.max(np.abs(x))), "p2p": float(np.ptp(x)),
@@ -128,6 +170,25 @@ def _corr(a, b):
     a = a - a.mean()
     b = b - b.mean()
     return float(np.dot(a, b) / math.sqrt(np.dot(a, a) * np.dot(b, b)))
+
+
+def _frequency_gap_finding(freqs: dict, rpm: float) -> dict:
+    """What the rotating in-plane frequency gap means, written from its sign and size."""
+    fr, fm = freqs["reduced"]["rotating"]["blade_in_plane_hz"], freqs["multibody"]["rotating"]["blade_in_plane_hz"]
+    bw = 2 * NREL_BLADE_DAMPING_RATIO * fm
+    gap = fr - fm
+    side = ("higher: its assumed mode shape (paper Eq. 49) constrains the beam, a Rayleigh-Ritz stiffening"
+            if gap > 0 else "lower than the beam's")
+    if abs(gap) > bw:
+        effect = (f"larger than the half-power bandwidth {1e3 * bw:.1f} mHz at the structural damping ratio "
+                  f"{100 * NREL_BLADE_DAMPING_RATIO:.3f} %, so lightly damped resonant responses of the two models drift "
+                  f"out of phase over a long record (low correlation without added damping)")
+    else:
+        effect = (f"within the half-power bandwidth {1e3 * bw:.1f} mHz at the structural damping ratio "
+                  f"{100 * NREL_BLADE_DAMPING_RATIO:.3f} %, so the resonant responses stay in phase")
+    return {"name": "frequency_gap_vs_bandwidth", "value": gap, "unit": "Hz",
+            "text": f"in-plane mode at {rpm:g} rpm: reduced {fr:.4f} Hz, multibody {fm:.4f} Hz (the reduced model is "
+                    f"{abs(1e3 * gap):.1f} mHz, {abs(100 * (fr / fm - 1)):.2f} % {side}); the gap is {effect}"}
 
 
 # --- the run --------------------------------------------------------------------------------
@@ -185,6 +246,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     t_start = time.perf_counter()
     checks: list[Check] = []
     findings: list[dict] = []
+    calibrations: list[dict] = []     # values that hold by construction: shown with their targets
 
     # ---- the multibody runs, all independent ----------------------------------------------
     _log(f"loads: {plan.wind_m_s:g} m/s, TI {plan.ti:g}, seed {plan.seed}, {plan.duration_s:g} s", verbose)
@@ -213,14 +275,21 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     keys = ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz", "tower_fore_aft_hz")
     refs = {"blade_in_plane_hz": (PAPER_BLADE_IN_PLANE_HZ, "freq_vs_paper"),
             "blade_out_of_plane_hz": (PAPER_BLADE_OUT_OF_PLANE_HZ, "freq_vs_paper"),
-            "tower_side_side_hz": (NREL_TOWER_SS_HZ, "freq_vs_nrel_tower"),
-            "tower_fore_aft_hz": (NREL_TOWER_FA_HZ, "freq_vs_nrel_tower")}
+            "tower_side_side_hz": (NREL_TOWER_SS_HZ, None),
+            "tower_fore_aft_hz": (NREL_TOWER_FA_HZ, None)}
     for model in ("reduced", "multibody"):
         for state in ("parked", "rotating"):
             for k in keys:
                 if state == "rotating" and k == "blade_out_of_plane_hz":
                     continue   # the paper's 0.6767 Hz is the parked flap frequency; rotation adds ~7 %
                 ref, tk = refs[k]
+                if k.startswith("tower"):
+                    # kn is solved so the parked reduced model hits Table 9-1 (turbine/tower.py): a
+                    # calibration target, reported as such, not a check
+                    calibrations.append({"name": f"frequency.{model}.{state}.{k[:-3]}", "value": freqs[model][state][k],
+                                         "unit": "Hz", "target": ref, "how": "kn solved in closed form for NREL "
+                                         "Table 9-1's parked tower frequencies (turbine/tower.py)"})
+                    continue
                 src = "paper Table 1" if k.startswith("blade") else "NREL Table 9-1"
                 checks.append(_rel(f"frequency.{model}.{state}.{k[:-3]}", freqs[model][state][k], ref, tk, "Hz",
                                    f"vs {src}"))
@@ -231,8 +300,8 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                                freqs["multibody"][state][k], tk, "Hz", "reduced (value) vs multibody (reference)"))
     for k in ("blade_in_plane_hz", "blade_out_of_plane_hz"):
         ch = {m: 100 * (freqs[m]["rotating"][k] / freqs[m]["parked"][k] - 1) for m in freqs}
-        checks.append(_abs(f"frequency.stiffening_0_to_{plan.rpm:g}rpm.{k[:-3]}", ch["reduced"], ch["multibody"],
-                           "stiffening_points", "%", "reduced (value) vs multibody (reference)"))
+        checks.append(_rel_floor(f"frequency.stiffening_0_to_{plan.rpm:g}rpm.{k[:-3]}", ch["reduced"], ch["multibody"],
+                                 "stiffening_relative", 0.1, "%", "reduced (value) vs multibody (reference)"))
     campbell = {"rpm": list(plan.campbell_rpm), "reduced": {k: [] for k in keys},
                 "multibody_rpm": list(plan.multibody_campbell_rpm), "multibody": {k: [] for k in keys}}
     for rpm in plan.campbell_rpm:
@@ -310,8 +379,11 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         if case.devices.has_cables:
             T = case.devices.blade[0].cable_tension_n
             ten = m_.cable_tension
-            checks.append(_abs(f"cable.{label}.initial_tension", float(np.max(np.abs(ten[:, 0] / T - 1))), 0.0,
-                               "initial_tension", "-", "multibody, max over blades of |T(0)/T_cab - 1|"))
+            calibrations.append({"name": f"cable.{label}.initial_tension", "value": float(np.mean(ten[:, 0])), "unit": "N",
+                                 "target": T, "how": "multibody: each cable's reference length is moved during the "
+                                 "pre-roll so its tension is T_cab at t = 0 (exact by construction)",
+                                 "reference_length_change_m": m_.meta.get("cable_shortening_m"),
+                                 "uncalibrated_preload_N": m_.meta.get("preload_only_tension_N")})
             checks.append(_max(f"cable.{label}.tension_constancy", float(np.max(np.abs(ten / T - 1))), "tension_constancy",
                                "-", f"multibody steel cable: tension {ten.min() / 1e3:.0f}..{ten.max() / 1e3:.0f} kN "
                                     f"for T_cab = {T / 1e3:.0f} kN (the reduced model keeps it constant)"))
@@ -363,8 +435,9 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                 r_red = reduction_percent(metrics[label]["reduced"], metrics["none"]["reduced"], stat)
                 r_mb = reduction_percent(metrics[label]["multibody"], metrics["none"]["multibody"], stat)
                 metrics[label].setdefault("reduction_percent", {})[stat] = {"reduced": r_red, "multibody": r_mb}
-                checks.append(_abs(f"control.{label}.in_plane_{stat}_reduction", r_red, r_mb, "reduction_points", "%",
-                                   "reduced (value) vs multibody (reference), vs uncontrolled in the same model"))
+                checks.append(_rel_floor(f"control.{label}.in_plane_{stat}_reduction", r_red, r_mb, "reduction_relative",
+                                         2.0, "%", "reduced (value) vs multibody (reference), vs uncontrolled in the "
+                                                   "same model"))
                 if label.startswith("ccatmd") and "reduced_paper_cable" in metrics[label]:
                     rp = reduction_percent(metrics[label]["reduced_paper_cable"], metrics["none"]["reduced"], stat)
                     metrics[label]["reduction_percent"][stat]["reduced_paper_cable"] = rp
@@ -372,14 +445,14 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     # ---- explanation of a frequency gap --------------------------------------------------------
     fr, fm = freqs["reduced"]["rotating"]["blade_in_plane_hz"], freqs["multibody"]["rotating"]["blade_in_plane_hz"]
     bw = 2 * NREL_BLADE_DAMPING_RATIO * fm
-    findings.append({"name": "frequency_gap_vs_bandwidth", "value": fr - fm, "unit": "Hz",
-                     "text": f"in-plane mode at {plan.rpm:g} rpm: reduced {fr:.4f} Hz, multibody {fm:.4f} Hz "
-                             f"(difference {1e3 * (fr - fm):.1f} mHz, {100 * (fr / fm - 1):.2f} %); the half-power "
-                             f"bandwidth at the structural damping ratio {100 * NREL_BLADE_DAMPING_RATIO:.3f} % is "
-                             f"{1e3 * bw:.1f} mHz, so lightly damped resonant responses of the two models drift out "
-                             f"of phase: the reduced model's assumed mode shape (paper Eq. 49) makes it stiffer than "
-                             f"the beam"})
-    passed = all(c.passed for c in checks)
-    return dict(checks=checks, findings=findings, frequencies=freqs, campbell=campbell, metrics=metrics,
+    findings.append(_frequency_gap_finding(freqs, plan.rpm))
+    if plan.duration_s < FULL_RECORD_S:
+        for c in checks:
+            if c.name.startswith(STATISTICAL_PREFIXES):
+                c.indicative = True
+                c.note = (c.note + "; " if c.note else "") + (f"indicative: a {plan.duration_s:g} s record is too short for "
+                                                              "this statistic (the full plan judges it)")
+    passed = all(c.passed or c.indicative for c in checks)
+    return dict(checks=checks, findings=findings, calibrations=calibrations, frequencies=freqs, campbell=campbell, metrics=metrics,
                 runs=runs, loads=loads, passed=passed, wall_s=time.perf_counter() - t_start,
                 plan=asdict(plan), n_elements=mbo.n_elements, workers=max(workers, 1))

@@ -364,7 +364,8 @@ def _cmd_validate(args) -> tuple[int, dict]:
                                                                    "report_full": md})
     atomic_write_text(out_dir / "report.md", md)
     result = {"passed": v["passed"], "checks": [c.as_dict() for c in v["checks"]],
-              "n_checks": len(v["checks"]), "n_failed": sum(not c.passed for c in v["checks"]),
+              "n_checks": len(v["checks"]), "n_failed": sum(not (c.passed or c.indicative) for c in v["checks"]),
+              "n_indicative": sum(c.indicative for c in v["checks"]), "calibrations": v["calibrations"],
               "findings": [{k: f[k] for k in f if k != "detail"} | ({"detail": f["detail"]} if "detail" in f else {})
                            for f in v["findings"]],
               "frequencies": v["frequencies"], "campbell": v["campbell"], "quick": bool(args.quick),
@@ -387,11 +388,12 @@ def _replace_plan(plan, **kw):
 
 def _print_validate(out):
     for c in out["checks"]:
-        mark = "pass" if c["passed"] else "FAIL"
+        mark = ("pass" if c["passed"] else "FAIL") if not c.get("indicative") else ("ind." if c["passed"] else "ind!")
         print(f"  [{mark}] {c['name']:58s} {c['value']!s:>12.10} (ref {c['reference']!s:.8}, tol {c['tolerance']:g}, {c['kind']})")
     for f in out["findings"]:
         print(f"  * {f['name']}: {f['text']}")
-    print(f"{out['n_checks'] - out['n_failed']} of {out['n_checks']} checks pass; report {out['report']}, "
+    n = out["n_checks"] - out.get("n_indicative", 0)
+    print(f"{n - out['n_failed']} of {n} checks pass ({out.get('n_indicative', 0)} indicative); report {out['report']}, "
           f"recording {out['rrd']}")
 
 

@@ -28,22 +28,35 @@ def _fmt(v):
 
 
 def check_table(checks) -> str:
-    rows = ["| check | value | reference | tolerance | verdict | note |", "|---|---|---|---|---|---|"]
+    rows = ["| check | value | reference | tolerance | verdict | tolerance from | note |",
+            "|---|---|---|---|---|---|---|"]
     for c in checks:
         d = c if isinstance(c, dict) else c.as_dict()
-        tol = {"rel": f"±{100 * d['tolerance']:g} %", "abs": f"±{d['tolerance']:g}",
+        tol = {"rel": f"±{100 * d['tolerance']:g} %", "abs": f"±{d['tolerance']:g}", "rel_floor": f"±{100 * d['tolerance']:g} %",
                "min": f"≥ {d['tolerance']:g}", "max": f"≤ {d['tolerance']:g}"}[d["kind"]]
+        verdict = "pass" if d["passed"] else "**FAIL**"
+        if d.get("indicative"):
+            verdict = f"({'pass' if d['passed'] else 'fail'}, indicative)"
         rows.append(f"| `{d['name']}` | {_fmt(d['value'])} {d['unit']} | {_fmt(d['reference'])} | {tol} | "
-                    f"{'pass' if d['passed'] else '**FAIL**'} | {d['note']} |")
+                    f"{verdict} | {d.get('source', '')} | {d['note']} |")
+    return "\n".join(rows)
+
+
+def calibration_table(cals) -> str:
+    rows = ["| calibrated quantity | value | target | how |", "|---|---|---|---|"]
+    for c in cals:
+        rows.append(f"| `{c['name']}` | {_fmt(c['value'])} {c['unit']} | {_fmt(c['target'])} | {c['how']} |")
     return "\n".join(rows)
 
 
 def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None) -> str:
-    checks = v["checks"]
+    checks = [c for c in v["checks"] if not c.indicative]
+    n_ind = len(v["checks"]) - len(checks)
     n_fail = sum(not c.passed for c in checks)
     out = [f"# ccatmd validate: reduced model vs multibody model", "",
            f"**{len(checks) - n_fail} of {len(checks)} checks pass** "
-           f"({'all passed' if n_fail == 0 else f'{n_fail} failed'}). Wind {v['plan']['wind_m_s']:g} m/s, "
+           f"({'all passed' if n_fail == 0 else f'{n_fail} failed'}"
+           f"{f'; {n_ind} more are indicative on this short record' if n_ind else ''}). Wind {v['plan']['wind_m_s']:g} m/s, "
            f"TI {100 * v['plan']['ti']:g} %, seed {seed}, {v['plan']['duration_s']:g} s per run, "
            f"{v['plan']['rpm']:g} rpm, multibody {v['n_elements']} elements per blade. "
            f"Wall time {v['wall_s']:.0f} s.", ""]
@@ -53,7 +66,8 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
     for f in v["findings"]:
         out.append(f"- **{f['name']}**: {f['text']}")
     out += ["", "## Checks", "", "Each tolerance has its reason in `validation/checks.py` (TOLERANCES).", "",
-            check_table(checks), "", "## Frequencies (Hz)", "",
+            check_table(v["checks"]), "", "## Calibrations (hold by construction, not checks)", "",
+            calibration_table(v.get("calibrations", [])), "", "## Frequencies (Hz)", "",
             "| mode | reduced parked | multibody parked | reduced rotating | multibody rotating |", "|---|---|---|---|---|"]
     fr = v["frequencies"]
     for k in ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz", "tower_fore_aft_hz"):
