@@ -155,7 +155,10 @@ def test_simulate_cli_json_and_recording(tmp_path, capsys):
         assert k in out
     assert out["cable_tension_N"] == {"min": 0.0, "max": 0.0}
     assert out["sim_s"] == pytest.approx(40.0)
-    assert out["stroke_max_m"] <= 1.5
+    # the weights are tuned on another realization (seed + 1000), so this run's stroke is a check, not
+    # a construction: on 40 s records it can land above the limit, and the output says so
+    assert out["stroke_aware"]["design_seed"] == 1002
+    assert out["stroke_exceeded"] == (out["stroke_max_m"] > 1.5)
     series = read_scalars(rrd)
     t, q = series["/runs/atmd/reduced/tip_in_plane_m/q1_in"]
     assert t[-1] == pytest.approx(40.0) and q.size == 4001

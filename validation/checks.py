@@ -240,7 +240,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     from turbine.devices import make_devices
     from turbine.loads import make_loads
     from validation.parallel import run_jobs
-    from validation.runs import build_case
+    from validation.runs import DESIGN_SEED_OFFSET, build_case
 
     mbo = mb_options or MultibodyOptions()
     t_start = time.perf_counter()
@@ -251,7 +251,10 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     # ---- the multibody runs, all independent ----------------------------------------------
     _log(f"loads: {plan.wind_m_s:g} m/s, TI {plan.ti:g}, seed {plan.seed}, {plan.duration_s:g} s", verbose)
     loads = make_loads(turbine, plan.wind_m_s, plan.ti, plan.seed, plan.duration_s, 0.01, plan.rpm)
-    built = {label: build_case(turbine, _case_options(label, plan, "consistent"), loads=loads) for label in plan.cases}
+    design_loads = make_loads(turbine, plan.wind_m_s, plan.ti, plan.seed + DESIGN_SEED_OFFSET, plan.duration_s, 0.01,
+                              plan.rpm)
+    built = {label: build_case(turbine, _case_options(label, plan, "consistent"), loads=loads, design_loads=design_loads)
+             for label in plan.cases}
     serial = workers <= 1
     mbo_run = replace(mbo, progress=verbose and serial)
     jobs = {}

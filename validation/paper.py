@@ -72,6 +72,7 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
     loads_by = {}
     clipped = {}
     mb_jobs = {}
+    design_by = {}      # loads the stroke-aware weights are tuned on (seed + DESIGN_SEED_OFFSET)
     for seed in range(1, seeds + 1):
         for wind, ti in sorted({(c[3], c[4]) for c in PAPER_CASES}):
             log(f"loads {wind:g} m/s TI {ti:g} seed {seed}")
@@ -82,7 +83,10 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
         for label, dev, tension, wind, ti in PAPER_CASES:
             o = RunOptions(device=dev, tension_n=tension or 100e3, wind_m_s=wind, ti=ti, seed=seed,
                            duration_s=duration_s, pitch_deg=pitch_deg, cable="paper")
-            case, _, info = build_case(turbine, o, loads=loads_by[(wind, seed)])
+            if (wind, seed) not in design_by:
+                design_by[(wind, seed)] = make_loads(turbine, wind, ti, o.design_seed_used, duration_s, 0.01, 12.1,
+                                                     pitch_deg, min_wind_m_s=PAPER_MIN_WIND_M_S)
+            case, _, info = build_case(turbine, o, loads=loads_by[(wind, seed)], design_loads=design_by[(wind, seed)])
             cables = ("paper", "consistent") if dev == "ccatmd" else ("paper",)
             for cab in cables:
                 r = red_sim(replace(case, cable_model=cab))

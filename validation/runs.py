@@ -22,6 +22,11 @@ WEIGHTS = ("stroke-aware", "paper")
 TUNING_CHOICES = ("paper", "den_hartog", "h2")
 
 
+DESIGN_SEED_OFFSET = 1000
+"""The stroke-aware weights are designed on the loads of seed + 1000 (another realization of the
+same wind, TI and duration), so the run's own seed checks the strokes rather than fixing them."""
+
+
 @dataclass(frozen=True)
 class RunOptions:
     device: str = "ccatmd"
@@ -46,6 +51,11 @@ class RunOptions:
     allow_beyond_cut_out: bool = False
     bts: str | None = None
     allow_unstable: bool = False
+    design_seed: int | None = None        # seed of the loads the stroke-aware weights are tuned on (default seed + 1000)
+
+    @property
+    def design_seed_used(self) -> int:
+        return self.seed + DESIGN_SEED_OFFSET if self.design_seed is None else self.design_seed
 
     def validate(self):
         if self.device not in DEVICE_KINDS:
@@ -79,8 +89,10 @@ def devices_for(tb, o: RunOptions):
     return make_devices(o.device, tb, tuning=o.tuning, **kw)
 
 
-def build_case(tb, o: RunOptions, loads=None) -> tuple[Case, object, dict]:
-    """(case with controller, LoadSet, info): info holds loads_wall_s and the design record."""
+def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, object, dict]:
+    """(case with controller, LoadSet, info): info holds loads_wall_s and the design record.
+    design_loads: the LoadSet the stroke-aware weights are tuned on (default: made for
+    o.design_seed_used)."""
     o.validate()
     info = {}
     if loads is None:
@@ -116,7 +128,16 @@ def build_case(tb, o: RunOptions, loads=None) -> tuple[Case, object, dict]:
         if o.weights == "paper":
             fb, _ = design_lqr(case, o.design)
         else:
-            fb, rec = stroke_aware_lqr(case, design=o.design)
+            if design_loads is None:
+                fld = None
+                if o.bts:
+                    from turbine.turbulence import read_bts
+                    fld = read_bts(o.bts)      # a measured field has one realization: design on it
+                design_loads = make_loads(tb, o.wind_m_s, o.ti, o.seed if o.bts else o.design_seed_used, o.duration_s,
+                                          o.dt_s, o.rpm, o.pitch_deg, field_=fld,
+                                          allow_beyond_cut_out=o.allow_beyond_cut_out)
+            fb, rec = stroke_aware_lqr(replace(case, loads=design_loads.as_case_loads()), design=o.design)
+            rec["design_seed"] = None if o.bts else o.design_seed_used
             info["stroke_aware"] = rec
         case = replace(case, controller=fb)
         info["design"] = fb.design
