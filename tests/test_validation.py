@@ -9,7 +9,7 @@ import pytest
 from multibody_model import MultibodyOptions
 from validation.checks import ValidationPlan, run_validation
 from validation.cli import main
-from validation.recording import read_scalars, record_runs, validation_blueprint
+from validation.recording import read_scalars, record_runs, validation_blueprint, view_step
 
 SHORT = ValidationPlan(duration_s=8.0, cases=("none", "ccatmd200"), constant_tension_case=None,
                        campbell_rpm=(0.0, 12.1), multibody_campbell_rpm=(0.0, 12.1))
@@ -56,17 +56,27 @@ def test_recording_holds_the_simulated_arrays_and_the_layout(short_validation, t
     labels = list(v["runs"])
     record_runs(path, v["runs"], loads=v["loads"], markdown="# checks", blueprint=validation_blueprint(labels))
     sc = read_scalars(path)
+    import pandas as pd
+    full = pd.read_parquet(path.with_suffix(".parquet"))
+    k = view_step(0.01)
+    assert k == 5          # 20 Hz viewing rate at dt = 0.01 s
     for lab in labels:
         for model, res in v["runs"][lab].items():
             t, x = sc[f"/runs/{lab}/{model}/tip_in_plane_m/q1_in"]
-            np.testing.assert_allclose(t, res.t, atol=1e-9)
-            np.testing.assert_array_equal(x, res.dof("q1_in"))
+            np.testing.assert_allclose(t, res.t[::k], atol=1e-9)
+            np.testing.assert_array_equal(x, res.dof("q1_in")[::k])
+            n = res.t.size
+            np.testing.assert_array_equal(full[f"runs/{lab}/{model}/tip_in_plane_m/q1_in"].to_numpy()[:n], res.dof("q1_in"))
             if "d1" in res.dof_names:
-                np.testing.assert_array_equal(sc[f"/runs/{lab}/{model}/damper_stroke_m/d1"][1], res.dof("d1"))
+                np.testing.assert_array_equal(sc[f"/runs/{lab}/{model}/damper_stroke_m/d1"][1], res.dof("d1")[::k])
+                np.testing.assert_array_equal(full[f"runs/{lab}/{model}/damper_stroke_m/d1"].to_numpy()[:n], res.dof("d1"))
             if res.u.size:
-                np.testing.assert_array_equal(sc[f"/runs/{lab}/{model}/actuator_force_N/ua1"][1], res.u[0])
+                np.testing.assert_array_equal(sc[f"/runs/{lab}/{model}/actuator_force_N/ua1"][1], res.u[0][::k])
+                np.testing.assert_array_equal(full[f"runs/{lab}/{model}/actuator_force_N/ua1"].to_numpy()[:n], res.u[0])
     t, T = sc["/runs/ccatmd200/multibody/cable_tension_N/blade1"]
-    np.testing.assert_array_equal(T, v["runs"]["ccatmd200"]["multibody"].cable_tension[0])
+    np.testing.assert_array_equal(T, v["runs"]["ccatmd200"]["multibody"].cable_tension[0][::k])
+    np.testing.assert_array_equal(full["sim_time_s"].to_numpy()[:v["runs"]["none"]["multibody"].t.size],
+                                  v["runs"]["none"]["multibody"].t)
     from rerun.chunk import RrdReader
     entities = {ch.entity_path for ch in RrdReader(str(path)).stream()}
     for e in ("/rotor/ccatmd200/blades", "/rotor/ccatmd200/dampers", "/rotor/ccatmd200/cables", "/report",

@@ -260,6 +260,7 @@ def _cmd_simulate(args) -> tuple[int, dict]:
         from validation.recording import record_runs
         record_runs(args.rrd, {f"{o.device}": {args.model: res}}, loads=loads)
         out["rrd"] = str(args.rrd)
+        out["parquet"] = str(Path(args.rrd).with_suffix(".parquet"))
     if res.failed:
         print(f"ccatmd: run failed: {res.message}", file=sys.stderr)
         return EXIT_CHECK_FAILED, out
@@ -370,7 +371,7 @@ def _cmd_validate(args) -> tuple[int, dict]:
                            for f in v["findings"]],
               "frequencies": v["frequencies"], "campbell": v["campbell"], "quick": bool(args.quick),
               "plan": v["plan"], "seed": plan.seed, "n_elements": v["n_elements"], "wall_s": v["wall_s"],
-              "report": str(out_dir / "report.md"), "rrd": str(rrd)}
+              "report": str(out_dir / "report.md"), "rrd": str(rrd), "parquet": str(rrd.with_suffix(".parquet"))}
     return (EXIT_OK if v["passed"] else EXIT_CHECK_FAILED), result
 
 

@@ -1,12 +1,15 @@
 """Rerun recordings (rerun-sdk 0.41, file format tied to the viewer): one .rrd per command.
 
 Every run is logged on one `sim_time` timeline with send_columns (per-sample rr.log is ~50x
-slower), under runs/<label>/<model>/...; the file is written under a temporary name, its
-footer written by disconnect(), then renamed.
+slower), under runs/<label>/<model>/..., at the viewing rate VIEW_RATE_HZ (every k-th sample);
+the full-resolution arrays go to a Parquet file beside the recording (<name>.parquet, one
+column per logged entity plus `sim_time_s`, NaN after a shorter run's end). Both are written
+under a temporary name and renamed; the recording's footer is written by disconnect().
 """
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import rerun as rr
@@ -14,7 +17,7 @@ import rerun as rr
 from .output import atomic_path
 
 __all__ = ["record_runs", "read_scalars", "SIGNALS", "validation_blueprint", "log_rotor", "ROTOR_ROOT",
-           "rerun_executable"]
+           "rerun_executable", "VIEW_RATE_HZ", "view_step", "write_full_parquet", "result_series"]
 
 
 def rerun_executable() -> str | None:
@@ -31,6 +34,19 @@ def rerun_executable() -> str | None:
 
 ROTOR_ROOT = "rotor"
 
+VIEW_RATE_HZ = 20.0
+"""Rate of the series logged to a recording [Hz]: every mode of interest lies below 3 Hz (blade
+flap 0.7, edge 1.1, second flap about 2 Hz, tower 0.3 Hz), a tenth or less of it (Nyquist 10 Hz)."""
+
+
+ROTOR_RATE_HZ = 5.0
+"""Frames per second of the 3D rotor (a turn takes 5 s at 12.1 rpm: 25 frames a turn)."""
+
+
+def view_step(dt: float, rate_hz: float = VIEW_RATE_HZ) -> int:
+    """Every how many samples of step dt [s] a series is logged for viewing."""
+    return max(1, int(round(1.0 / (rate_hz * dt))))
+
 SIGNALS = {
     "tip_in_plane_m": ("q1_in", "q2_in", "q3_in"),
     "tip_out_of_plane_m": ("q1_out", "q2_out", "q3_out"),
@@ -39,20 +55,25 @@ SIGNALS = {
 }
 
 
-def _log_result(rec, base: str, res) -> None:
-    idx = [rr.TimeColumn("sim_time", duration=res.t)]
+def result_series(base: str, res) -> dict:
+    """{entity path: full-resolution array} of what a result logs (its time is res.t)."""
+    out = {}
     for group, names in SIGNALS.items():
         for n in names:
             if n in res.dof_names:
-                rr.send_columns(f"{base}/{group}/{n}", indexes=idx,
-                                columns=rr.Scalars.columns(scalars=res.dof(n)), recording=rec)
+                out[f"{base}/{group}/{n}"] = res.dof(n)
     for k, n in enumerate(res.actuator_names):
-        rr.send_columns(f"{base}/actuator_force_N/{n}", indexes=idx,
-                        columns=rr.Scalars.columns(scalars=res.u[k]), recording=rec)
+        out[f"{base}/actuator_force_N/{n}"] = res.u[k]
     if res.cable_tension.size and np.any(res.cable_tension):
         for i in range(res.cable_tension.shape[0]):
-            rr.send_columns(f"{base}/cable_tension_N/blade{i + 1}", indexes=idx,
-                            columns=rr.Scalars.columns(scalars=res.cable_tension[i]), recording=rec)
+            out[f"{base}/cable_tension_N/blade{i + 1}"] = res.cable_tension[i]
+    return out
+
+
+def _log_result(rec, base: str, res, step: int) -> None:
+    idx = [rr.TimeColumn("sim_time", duration=res.t[::step])]
+    for ent, x in result_series(base, res).items():
+        rr.send_columns(ent, indexes=idx, columns=rr.Scalars.columns(scalars=np.asarray(x)[::step]), recording=rec)
     rr.log(f"{base}/params", rr.TextDocument(json.dumps({**res.params, "failed": bool(res.failed), "message": res.message,
                                                          **{k: v for k, v in res.meta.items()
                                                             if isinstance(v, (int, float, str, bool))}},
@@ -66,8 +87,10 @@ def log_rotor(rec, base: str, frames: dict) -> None:
     t = np.asarray(frames["t"])
     if t.size == 0:
         return
+    k = max(1, int(round(1.0 / (ROTOR_RATE_HZ * (t[1] - t[0]))))) if t.size > 1 else 1
+    t = t[::k]
     idx = [rr.TimeColumn("sim_time", duration=t)]
-    bl = np.asarray(frames["blades"])
+    bl = np.asarray(frames["blades"], dtype=np.float32)[::k]
     n, nb, nn, _ = bl.shape
     strips = [bl[k, i] for k in range(n) for i in range(nb)]
     rr.send_columns(f"{base}/blades", indexes=idx,
@@ -76,7 +99,7 @@ def log_rotor(rec, base: str, frames: dict) -> None:
            recording=rec)
     dm = frames.get("dampers")
     if dm is not None:
-        dm = np.asarray(dm)
+        dm = np.asarray(dm, dtype=np.float32)[::k]
         rr.send_columns(f"{base}/dampers", indexes=idx,
                         columns=rr.Points3D.columns(positions=dm.reshape(-1, 3)).partition([nb] * n), recording=rec)
         rr.log(f"{base}/dampers", rr.Points3D.from_fields(radii=1.2, colors=[230, 120, 40]), static=True,
@@ -118,11 +141,44 @@ def validation_blueprint(labels, signals=("tip_in_plane_m/q1_in", "tip_out_of_pl
                                         column_shares=[2, 3]), collapse_panels=True)
 
 
+def _loads_series(loads) -> dict:
+    out = {f"loads/generalized_N/{n}": loads.generalized[n] for n in ("q1_in", "q1_out", "qn_in", "qn_out")}
+    out["loads/hub_wind_m_s"] = loads.hub_wind
+    return out
+
+
+def write_full_parquet(path, runs: dict, loads=None) -> Path:
+    """The full-resolution series of record_runs in a Parquet table at path (atomically)."""
+    import pandas as pd
+    cols, t_max = {}, np.zeros(0)
+    for label, by_model in runs.items():
+        for model, res in by_model.items():
+            if res.t.size > t_max.size:
+                t_max = res.t
+            cols.update({e: (res.t, x) for e, x in result_series(f"runs/{label}/{model}", res).items()})
+    if loads is not None:
+        if loads.t.size > t_max.size:
+            t_max = loads.t
+        cols.update({e: (loads.t, x) for e, x in _loads_series(loads).items()})
+    data = {"sim_time_s": np.asarray(t_max, dtype=float)}
+    for e, (t, x) in cols.items():
+        col = np.full(t_max.size, np.nan)
+        col[:len(x)] = x
+        data[e] = col
+    with atomic_path(path) as tmp:
+        pd.DataFrame(data).to_parquet(tmp, index=False)
+    return Path(path)
+
+
 def record_runs(path, runs: dict, loads=None, markdown: str | None = None, blueprint=None,
-                application_id: str = "ccatmd", documents: dict | None = None) -> None:
+                application_id: str = "ccatmd", documents: dict | None = None,
+                view_rate_hz: float = VIEW_RATE_HZ, full_parquet: bool = True) -> None:
     """runs: {label: {model_name: SimulationResult}}; loads: optional LoadSet (generalized loads);
     documents: {entity: markdown} (e.g. the frequency comparison). A multibody result with
-    meta['frames'] is also drawn in 3D under rotor/<label>."""
+    meta['frames'] is also drawn in 3D under rotor/<label>. Series are logged at view_rate_hz;
+    with full_parquet the full-resolution ones go to path with the suffix .parquet."""
+    if full_parquet:
+        write_full_parquet(Path(path).with_suffix(".parquet"), runs, loads)
     rec = rr.RecordingStream(application_id)
     with atomic_path(path) as tmp:
         rec.save(str(tmp), default_blueprint=blueprint)
@@ -131,15 +187,14 @@ def record_runs(path, runs: dict, loads=None, markdown: str | None = None, bluep
         for ent, md in (documents or {}).items():
             rr.log(ent, rr.TextDocument(md, media_type="text/markdown"), static=True, recording=rec)
         if loads is not None:
-            idx = [rr.TimeColumn("sim_time", duration=loads.t)]
-            for name in ("q1_in", "q1_out", "qn_in", "qn_out"):
-                rr.send_columns(f"loads/generalized_N/{name}", indexes=idx,
-                                columns=rr.Scalars.columns(scalars=loads.generalized[name]), recording=rec)
-            rr.send_columns("loads/hub_wind_m_s", indexes=idx,
-                            columns=rr.Scalars.columns(scalars=loads.hub_wind), recording=rec)
+            k = view_step(float(loads.t[1] - loads.t[0]), view_rate_hz)
+            idx = [rr.TimeColumn("sim_time", duration=loads.t[::k])]
+            for ent, x in _loads_series(loads).items():
+                rr.send_columns(ent, indexes=idx, columns=rr.Scalars.columns(scalars=np.asarray(x)[::k]), recording=rec)
         for label, by_model in runs.items():
             for model, res in by_model.items():
-                _log_result(rec, f"runs/{label}/{model}", res)
+                k = view_step(float(res.t[1] - res.t[0]), view_rate_hz) if res.t.size > 1 else 1
+                _log_result(rec, f"runs/{label}/{model}", res, k)
                 if model == "multibody" and res.meta.get("frames") is not None:
                     log_rotor(rec, f"{ROTOR_ROOT}/{label}", res.meta["frames"])
         rec.flush()
