@@ -4,9 +4,10 @@ reduced model, its DOFs measured on the multibody state, see :mod:`multibody_mod
 A run has a pre-roll before t = 0 (MultibodyOptions.spin_up_s + settle_s): a static solve
 parked (gravity, the loads at t = 0, cable preload), a smooth spin-up to the case's speed and a
 settling time at speed, the loads held at their t = 0 values, the controller on. During the
-settling the cables' reference lengths are adjusted so each tension is T_cab at t = 0 (the
-cable is tensioned in operation; a preload on the undeformed blade would drop because the cable
-compresses the outer blade). The azimuth at t = 0 is the case's azimuth0.
+settling the cables' reference lengths are moved so each tension approaches T_cab (the cable is
+tensioned in operation; a preload on the undeformed blade would drop because the cable
+compresses the outer blade), and then left alone for CALIBRATION_FREE_S: the tension at t = 0
+is the settled state's, reported beside T_cab (a calibration, not a check). The azimuth at t = 0 is the case's azimuth0.
 """
 from __future__ import annotations
 
@@ -29,6 +30,9 @@ from .assembly import Assembly, MultibodyOptions, build_assembly
 from .observe import Observer
 
 __all__ = ["simulate", "MAX_DISPLACEMENT_M", "simulation_settings", "quiet_settings", "spin_angle"]
+
+CALIBRATION_FREE_S = 1.0
+"""The cable reference lengths stop moving this long before t = 0 [s]."""
 
 MAX_DISPLACEMENT_M = 200.0
 """A displacement above this (three blade lengths) is divergence, not a response."""
@@ -173,6 +177,12 @@ class _Driver:
         if asm.cables and options.cable == "steel":
             self.cable_len_ref = np.array([asm.mbs.GetObjectParameter(c, "referenceLength") for c in asm.cables])
             self.cable_len_ref0 = self.cable_len_ref.copy()
+            # the cable pulls against the outer blade's axial compliance C = sum le / EA (x0 to tip):
+            # shortening it by dl raises the tension by k_eff dl, k_eff = k_c / (1 + k_c C)
+            sec = asm.sections
+            k0 = asm.damper_node_index
+            compliance = float(np.sum(np.diff(sec.x_nodes_m)[k0:] / sec.ea[k0:]))
+            self.cable_k_eff = asm.cable_stiffness_n_m / (1.0 + asm.cable_stiffness_n_m * compliance)
         self.u_explicit = np.zeros(4)
         self.t_init_tension = None
         self.pulse = None
@@ -263,7 +273,7 @@ class _Driver:
         """Move each cable's reference length so its tension approaches T_cab."""
         if self.cable_len_ref is None:
             return
-        dl = gain * (tension - self.t_cab) / self.asm.cable_stiffness_n_m
+        dl = gain * (tension - self.t_cab) / self.cable_k_eff
         self.cable_len_ref = self.cable_len_ref + dl
         for j, c in enumerate(self.asm.cables):
             self.asm.mbs.SetObjectParameter(c, "referenceLength", float(self.cable_len_ref[j]))
@@ -324,15 +334,15 @@ class _Driver:
         if t > -0.5 * self.dt and k_step <= self.n:
             # record the state at the start of the step = the end of the previous one
             if k_step == 0 and self.cable_len_ref is not None:
-                self._calibrate_cables(tension, 1.0)       # exact at the initial state
-                tension, fc = self.obs.cables(qv, self.cable_len_ref, self.t_cab, self.opt.cable)
-                self.t_init_tension = tension.copy()
+                self.t_init_tension = tension.copy()       # measured, after the calibration has settled
             self._record(k_step, x, tension, fc)
             if k_step % self.frame_every == 0:
                 self._frame(k_step, qv)
         else:
-            if self.cable_len_ref is not None and t > -self.opt.settle_s:
-                self._calibrate_cables(tension, 0.02)
+            if self.cable_len_ref is not None and -self.opt.settle_s < t < -CALIBRATION_FREE_S:
+                # relaxed toward T_cab (gain per step, on the compliance-corrected stiffness); it
+                # stops CALIBRATION_FREE_S before t = 0 so the tension at t = 0 is a settled state
+                self._calibrate_cables(tension, 0.05)
             self._preroll_damping(t + self.h)
         # the rotor angle at the end of the coming step (spin-up before t = 0)
         t1 = t + self.h
@@ -481,7 +491,8 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     if drv.cable_len_ref is not None:
         # what a preload on the undeformed blade (reference length l - T/k) would have given at t = 0
         k_c = asm.cable_stiffness_n_m
-        meta["preload_only_tension_N"] = (drv.t_cab - k_c * (drv.cable_len_ref0 - drv.cable_len_ref)).tolist()
+        t0_ten = drv.t_init_tension if drv.t_init_tension is not None else drv.t_cab
+        meta["preload_only_tension_N"] = (t0_ten - drv.cable_k_eff * (drv.cable_len_ref0 - drv.cable_len_ref)).tolist()
         meta["cable_stiffness_N_m"] = k_c.tolist()
         meta["cable_shortening_m"] = (drv.cable_len_ref0 - drv.cable_len_ref).tolist()
     ok_f = np.isfinite(drv.frames_t)

@@ -3,7 +3,9 @@
 Per element (means over the element of the deck's piecewise-linear distributions):
 - bending: FlpStff about the principal flap axis, EdgStff about the edge axis; the node frames
   are twisted by the structural twist, so the section matrix is diagonal in them;
-- EA and GJ: report Table 2-1 (not in the ElastoDyn deck);
+- EA and GJ: report Table 2-1 (not in the ElastoDyn deck), harmonic element means (exact for
+  a constant-strain element in series; the arithmetic mean made the outer blade 1.9x too stiff
+  axially, found by the cable-preload test against int dx / EA);
 - shear: not in either source; GA = SHEAR_FACTOR x EA (a stiff shear, the Euler-Bernoulli limit
   the reduced model and the paper assume);
 - rotary inertia per length: FlpIner about the chord (flap rotation), EdgIner about the flap
@@ -70,12 +72,22 @@ def blade_beam_sections(turbine, n_elements: int, flap_hz: float, edge_hz: float
         vf = np.interp(fine, xs, v)
         c = np.concatenate(([0.0], np.cumsum(0.5 * (vf[1:] + vf[:-1]) * np.diff(fine))))
         return np.diff(np.interp(x, fine, c)) / np.diff(x)
+
+    fine_h = np.union1d(np.linspace(0.0, L, 400 * n_elements + 1), np.union1d(xs, x))
+
+    def harmonic(v):
+        # a constant-strain element in series: le / int dx / EA(x) is its exact axial (torsional)
+        # stiffness for the piecewise-linear EA; the arithmetic mean overstates it where EA drops
+        # fast (the last 1.5 m: 10x)
+        inv = 1.0 / np.interp(fine_h, xs, np.asarray(v, dtype=float))
+        c = np.concatenate(([0.0], np.cumsum(0.5 * (inv[1:] + inv[:-1]) * np.diff(fine_h))))
+        return np.diff(x) / np.diff(np.interp(x, fine_h, c))
     adj = deck.adj_mass
-    ea = interp(rep.ea)
+    ea = harmonic(rep.ea)
     zeta_f, zeta_e = deck.flap_damping_ratio, deck.edge_damping_ratio
     return BladeBeamSections(
         x_nodes_m=x, twist_nodes_rad=np.interp(x, xs, deck.structural_twist_rad),
-        mass=interp(deck.mass_per_length), ea=ea, ga=SHEAR_FACTOR * ea, gj=interp(rep.gj),
+        mass=interp(deck.mass_per_length), ea=ea, ga=SHEAR_FACTOR * ea, gj=harmonic(rep.gj),
         ei_flap=interp(deck.flap_stiffness), ei_edge=interp(deck.edge_stiffness),
         i_flap=adj * interp(rep.flap_inertia), i_edge=adj * interp(rep.edge_inertia),
         damping_flap_s=2 * zeta_f / (2 * np.pi * flap_hz), damping_edge_s=2 * zeta_e / (2 * np.pi * edge_hz))

@@ -28,3 +28,60 @@ def rng():
 
 def devices(kind, turbine, **kw):
     return make_devices(kind, turbine, **kw)
+
+
+# --- the validation suite: `pytest -m validation [--validation-plan quick|full]` ------------------
+def pytest_addoption(parser):
+    parser.addoption("--validation-plan", default="quick", choices=("quick", "full"),
+                     help="the plan `pytest -m validation` runs once (default quick)")
+    parser.addoption("--validation-out", default=None, help="folder for its report.md and validate.rrd")
+
+
+def _validation_selected(config) -> bool:
+    from _pytest.mark.expression import Expression
+    expr = config.getoption("markexpr") or ""
+    return bool(expr) and Expression.compile(expr).evaluate(lambda name, **kw: name == "validation")
+
+
+def _validation_run(config):
+    """Run the chosen plan once per session (both models, every check), writing its outputs."""
+    if not hasattr(config, "_ccatmd_validation"):
+        import tempfile
+        from pathlib import Path
+
+        from validation.checks import ValidationPlan, run_validation
+        from validation.cli import write_validation_outputs
+        from validation.parallel import default_workers
+        plan_name = config.getoption("--validation-plan")
+        plan = ValidationPlan.quick() if plan_name == "quick" else ValidationPlan()
+        out = Path(config.getoption("--validation-out") or tempfile.mkdtemp(prefix="ccatmd-validation-"))
+        out.mkdir(parents=True, exist_ok=True)
+        v = run_validation(load_turbine(), plan, verbose=True, workers=default_workers())
+        rrd = write_validation_outputs(v, out, plan.seed)
+        config._ccatmd_validation = dict(plan=plan_name, v=v, report=out / "report.md", rrd=rrd)
+    return config._ccatmd_validation
+
+
+def pytest_generate_tests(metafunc):
+    if "validation_check" not in metafunc.fixturenames:
+        return
+    if not _validation_selected(metafunc.config):
+        metafunc.parametrize("validation_check", [], ids=[])
+        return
+    from validation.known_failures import KNOWN_FAILURES
+    run = _validation_run(metafunc.config)
+    known = KNOWN_FAILURES.get(run["plan"], {})
+    params = []
+    for c in run["v"]["checks"]:
+        if c.indicative:
+            continue          # not part of the verdict on this record length
+        marks = [pytest.mark.xfail(strict=True, reason=known[c.name])] if c.name in known else []
+        params.append(pytest.param(c, id=c.name, marks=marks))
+    metafunc.parametrize("validation_check", params)
+
+
+def pytest_terminal_summary(terminalreporter, exitstatus, config):
+    run = getattr(config, "_ccatmd_validation", None)
+    if run:
+        terminalreporter.write_line(f"ccatmd validation ({run['plan']} plan): report {run['report']}, "
+                                    f"recording {run['rrd']}, full arrays {run['rrd'].with_suffix('.parquet')}")

@@ -67,10 +67,19 @@ def test_spera_formula_satisfies_its_thrust_relation():
     assert spera_axial_induction(1 / A_CRIT - 1) == pytest.approx(A_CRIT, rel=1e-12)
 
 
-def test_pitch_schedule_is_report_table_7_1():
-    assert steady_pitch_deg(10.0) == 0.0
-    assert steady_pitch_deg(12.0) == pytest.approx(3.83)
-    assert steady_pitch_deg(18.0) == pytest.approx(14.92)
+def test_pitch_schedule_against_the_openfast_steady_runs():
+    # between Table 7-1's nodes the interpolated schedule against the BldPitch of OpenFAST's own
+    # steady runs (NREL5MW_Oper.csv, another source): Table 7-1 lies 0.2-0.4 deg above it
+    # (REFERENCE_VALUES.md §10), so 0.5 deg; below rated both are 0
+    import csv
+    with open(OPER) as f:
+        rows = [r for r in csv.DictReader(f)]
+    u = np.array([float(r["WS_[m/s]"]) for r in rows])
+    p = np.array([float(r["BldPitch_[deg]"]) for r in rows])
+    for w in (8.5, 10.5):
+        assert steady_pitch_deg(w) == 0.0 and np.interp(w, u, p) == 0.0
+    for w in (12.5, 13.5, 15.5, 17.5, 19.5, 22.5):
+        assert steady_pitch_deg(w) == pytest.approx(np.interp(w, u, p), abs=0.5), w
 
 
 def test_rated_power_at_12_m_s_with_the_schedule(aero):

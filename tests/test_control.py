@@ -76,13 +76,25 @@ def test_den_hartog_gives_equal_peaks_and_beats_the_h2_tuning_on_the_peak():
     assert max(_frf_peak_ratio(mu, fh, zh)) > max(lo, hi)
 
 
+def _damper_mode_rad_s(turbine, devices) -> float:
+    """The blade dampers' rotating frequency [rad/s] from the reduced model's own frozen-time
+    modes at 12.1 rpm, with the blades made 1e6 times stiffer in-plane so the dampers decouple."""
+    from reduced_model import ReducedSystem, build_parameters, frozen_modes
+    from reduced_model import matrices as mx
+    p = build_parameters(turbine, devices, 12.1)
+    p[mx.P_KEI] *= 1e6
+    modes = [m for m in frozen_modes(ReducedSystem(p, True), 0.0) if m.group == "dampers" and m.frequency_hz < 2.0]
+    blade = [m for m in modes if m.shares["dampers"] > 0.99]
+    return 2 * math.pi * float(np.median([m.frequency_hz for m in blade]))
+
+
 def test_rotation_correction_restores_the_rotating_damper_frequency(nrel):
-    plain = make_devices("tmd", nrel).blade[0]
-    corr = make_devices("tmd", nrel, rotation_corrected=True).blade[0]
-    w_plain = math.sqrt((plain.stiffness_n_m - plain.mass_kg * W**2) / plain.mass_kg)
-    w_corr = math.sqrt((corr.stiffness_n_m - corr.mass_kg * W**2) / corr.mass_kg)
-    assert w_corr == pytest.approx(6.67, rel=1e-12)
-    assert w_plain == pytest.approx(math.sqrt(6.67**2 - W**2), rel=1e-12)
+    # tuned at 6.67 rad/s: the model's own rotating dynamics (the -Omega^2 m of each damper, Eq. 57)
+    # put the damper at sqrt(6.67^2 - Omega^2) without the correction, and at 6.67 with it
+    w_plain = _damper_mode_rad_s(nrel, make_devices("tmd", nrel))
+    w_corr = _damper_mode_rad_s(nrel, make_devices("tmd", nrel, rotation_corrected=True))
+    assert w_plain == pytest.approx(math.sqrt(6.67**2 - W**2), rel=2e-3)
+    assert w_corr == pytest.approx(6.67, rel=2e-3)
 
 
 def test_cable_diameters_of_the_paper():
@@ -99,10 +111,30 @@ def test_tmd_tuned_at_1p_is_unstable_and_the_tuned_one_is_stable(nrel):
 @pytest.mark.parametrize("tension,cable,stable", [(100e3, "paper", True), (200e3, "paper", False),
                                                   (100e3, "consistent", True), (200e3, "consistent", True)])
 def test_lqr_closed_loop_stability_with_each_cable_model(nrel, tension, cable, stable):
-    # Q = I, R = 1e-10, designed without the cable; the cable linearised about rest
-    case = Case(nrel, make_devices("ccatmd", nrel, cable_tension_n=tension), cable_model=cable)
+    # Q = I, R = 1e-10, designed without the cable; the cable linearised about rest. The verdict
+    # of the Floquet multipliers (Magnus monodromy) is checked by a second method: the growth
+    # rate of a small free response integrated in time (Newmark, the nonlinear cable, no loads,
+    # no gravity) must equal ln(max |mu|) / T.
+    case = Case(nrel, make_devices("ccatmd", nrel, cable_tension_n=tension), cable_model=cable,
+                gravity=False, duration_s=120.0 if not stable else 600.0)
     fb, _ = design_lqr(case, reference="zero")
-    assert floquet_stability(replace(case, controller=fb))["stable"] == stable
+    cl = replace(case, controller=fb)
+    r = floquet_stability(cl)
+    assert r["stable"] == stable
+    rate_floquet = math.log(r["max_floquet_multiplier"]) / r["period_s"]
+    from reduced_model import simulate, system_for
+    n = system_for(cl).n
+    rng = np.random.default_rng(7)
+    a0 = 1e-9 if not stable else 1e-4
+    res = simulate(cl, q0=a0 * rng.standard_normal(n), v0=a0 * rng.standard_normal(n))
+    x = np.sqrt(np.sum(res.q**2, axis=0) + np.sum(res.qd**2, axis=0) / 40.0)
+    per = int(round(r["period_s"] / cl.dt_s))
+    env = np.array([x[k:k + per].max() for k in range(0, x.size - per, per)])
+    t_env = np.arange(env.size) * r["period_s"]
+    # linear range (below 1 cm), after the faster modes have died out
+    sl = (env < 1e-2) & (t_env > (30.0 if not stable else 300.0))
+    rate_sim = np.polyfit(t_env[sl], np.log(env[sl]), 1)[0]
+    assert rate_sim == pytest.approx(rate_floquet, rel=0.1, abs=3e-3), (rate_sim, rate_floquet)
 
 
 def test_floquet_of_an_isotropic_rotor_equals_the_coleman_eigenvalues(nrel):

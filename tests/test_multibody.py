@@ -90,11 +90,27 @@ def _short_case(nrel, kind, **kw):
 FAST = MultibodyOptions(spin_up_s=3.0, settle_s=3.0)
 
 
-def test_cable_tension_is_calibrated_at_the_initial_state(nrel):
-    res = simulate(_short_case(nrel, "ccatmd", tension=200e3), FAST)
+def test_cable_preload_compresses_the_outer_blade_as_its_axial_stiffness_says(nrel):
+    # parked, no gravity, no wind: the cable's only effect is to compress the blade between the
+    # damper (x0) and the tip by T(0) int_x0^L dx / EA(x), EA from the report's Table 2-1 (a closed
+    # form); the calibration brings T(0) to T_cab and then leaves the state alone before t = 0
+    from turbine.report_table import read_report_blade_table
+    T = 200e3
+    dev = make_devices("ccatmd", nrel, cable_tension_n=T)
+    res = simulate(Case(nrel, dev, rpm=0.0, duration_s=0.5, gravity=False), MultibodyOptions(spin_up_s=3.0, settle_s=6.0))
     assert not res.failed, res.message
-    np.testing.assert_allclose(res.cable_tension[:, 0], 200e3, rtol=0.01)
-    # the steel cable is stiff: the tension follows the geometry once the dampers move
+    L = nrel.blade_length_m
+    x0 = dev.blade[0].location_m
+    rep = read_report_blade_table()
+    x = np.linspace(x0, L, 20001)
+    compliance = np.trapezoid(1.0 / np.interp(x, rep.span_fraction * L, rep.ea), x)
+    fr = res.meta["frames"]
+    assert fr["t"][0] == 0.0
+    xn = np.linspace(0.0, L, 25)
+    k = int(np.argmin(np.abs(xn - x0)))
+    span = np.linalg.norm(fr["blades"][0][:, -1] - fr["blades"][0][:, k], axis=1)
+    np.testing.assert_allclose((L - x0) - span, res.cable_tension[:, 0] * compliance, rtol=0.02)
+    np.testing.assert_allclose(res.cable_tension[:, 0], T, rtol=0.01)
     assert res.cable_tension.shape == (3, res.t.size)
     assert res.dof_names == ("q1_in", "d1", "q2_in", "d2", "q3_in", "d3", "qn_in", "dn_in",
                              "q1_out", "q2_out", "q3_out", "qn_out")

@@ -334,12 +334,32 @@ def _out_dir(args) -> Path:
     return out
 
 
-def _cmd_validate(args) -> tuple[int, dict]:
-    from validation.checks import ValidationPlan, run_validation
+def write_validation_outputs(v: dict, out_dir: Path, seed: int) -> Path:
+    """report.md, the figures, validate.rrd and validate.parquet of a validation run in out_dir."""
     from validation.output import atomic_write_text
     from validation.plots import plot_campbell, plot_comparison, plot_spectra
     from validation.recording import record_runs, validation_blueprint
     from validation.report import check_table, validation_markdown
+    figs = {}
+    for name, fn in (("in_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_in", "blade 1 in-plane tip: reduced vs multibody")),
+                     ("out_of_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_out", "blade 1 out-of-plane tip")),
+                     ("in_plane_spectra.png", lambda p: plot_spectra(p, v["runs"], "q1_in", "blade 1 in-plane tip spectra")),
+                     ("campbell.png", lambda p: plot_campbell(p, v["campbell"]))):
+        fn(out_dir / name)
+        figs[name[:-4].replace("_", " ")] = name
+    rrd = out_dir / "validate.rrd"
+    md = validation_markdown(v, figs, seed, rrd.name)
+    labels = [k for k in v["runs"] if "multibody" in v["runs"][k] and not v["runs"][k]["multibody"].failed]
+    freq_md = "\n".join(md.split("## Frequencies (Hz)")[1].split("## Responses")[0].splitlines())
+    record_runs(rrd, v["runs"], loads=v["loads"], markdown="# Checks\n\n" + check_table(v["checks"]),
+                blueprint=validation_blueprint(labels, runs=v["runs"]), documents={"frequencies": "# Frequencies (Hz)\n" + freq_md,
+                                                                   "report_full": md})
+    atomic_write_text(out_dir / "report.md", md)
+    return rrd
+
+
+def _cmd_validate(args) -> tuple[int, dict]:
+    from validation.checks import ValidationPlan, run_validation
     plan = ValidationPlan.quick() if args.quick else ValidationPlan()
     if args.duration is not None:
         plan = _replace_plan(plan, duration_s=check_range("--duration", args.duration, 10.0, 3600.0, "s"))
@@ -349,21 +369,7 @@ def _cmd_validate(args) -> tuple[int, dict]:
     workers = _workers(args)
     out_dir = _out_dir(args)
     v = run_validation(tb, plan, mbo, verbose=not args.quiet, workers=workers)
-    figs = {}
-    for name, fn in (("in_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_in", "blade 1 in-plane tip: reduced vs multibody")),
-                     ("out_of_plane_tip.png", lambda p: plot_comparison(p, v["runs"], "q1_out", "blade 1 out-of-plane tip")),
-                     ("in_plane_spectra.png", lambda p: plot_spectra(p, v["runs"], "q1_in", "blade 1 in-plane tip spectra")),
-                     ("campbell.png", lambda p: plot_campbell(p, v["campbell"]))):
-        fn(out_dir / name)
-        figs[name[:-4].replace("_", " ")] = name
-    rrd = out_dir / "validate.rrd"
-    md = validation_markdown(v, figs, plan.seed, rrd.name)
-    labels = [k for k in v["runs"] if "multibody" in v["runs"][k] and not v["runs"][k]["multibody"].failed]
-    freq_md = "\n".join(md.split("## Frequencies (Hz)")[1].split("## Responses")[0].splitlines())
-    record_runs(rrd, v["runs"], loads=v["loads"], markdown="# Checks\n\n" + check_table(v["checks"]),
-                blueprint=validation_blueprint(labels, runs=v["runs"]), documents={"frequencies": "# Frequencies (Hz)\n" + freq_md,
-                                                                   "report_full": md})
-    atomic_write_text(out_dir / "report.md", md)
+    rrd = write_validation_outputs(v, out_dir, plan.seed)
     result = {"passed": v["passed"], "checks": [c.as_dict() for c in v["checks"]],
               "n_checks": len(v["checks"]), "n_failed": sum(not (c.passed or c.indicative) for c in v["checks"]),
               "n_indicative": sum(c.indicative for c in v["checks"]), "calibrations": v["calibrations"],
