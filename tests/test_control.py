@@ -193,10 +193,10 @@ def test_simulate_cli_json_and_recording(tmp_path, capsys):
     assert out["stroke_exceeded"] == (out["stroke_max_m"] > 1.5)
     series = read_scalars(rrd)
     t, q = series["/runs/atmd/reduced/tip_in_plane_m/q1_in"]
-    assert t[-1] == pytest.approx(40.0) and q.size == 801          # logged at 20 Hz
+    assert t[-1] == pytest.approx(40.0) and q.size == 501          # logged at 12.5 Hz
     import pandas as pd
     full = pd.read_parquet(tmp_path / "run.parquet")["runs/atmd/reduced/tip_in_plane_m/q1_in"].to_numpy()
-    assert full.size == 4001 and np.array_equal(full[::5], q)
+    assert full.size == 4001 and np.array_equal(full[::8], q)
     assert np.max(np.abs(full)) == pytest.approx(out["tip_in_plane_m"]["peak"], rel=1e-12)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.parquet", "run.rrd"]
 

@@ -59,7 +59,7 @@ def test_recording_holds_the_simulated_arrays_and_the_layout(short_validation, t
     import pandas as pd
     full = pd.read_parquet(path.with_suffix(".parquet"))
     k = view_step(0.01)
-    assert k == 5          # 20 Hz viewing rate at dt = 0.01 s
+    assert k == 8          # 12.5 Hz viewing rate at dt = 0.01 s
     for lab in labels:
         for model, res in v["runs"][lab].items():
             t, x = sc[f"/runs/{lab}/{model}/tip_in_plane_m/q1_in"]

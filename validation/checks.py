@@ -125,6 +125,11 @@ def _spectrum(x, dt):
     return f, amp
 
 
+BANDS_HZ = {"1p": (0.15, 0.25), "flap": (0.6, 0.85), "edge": (0.85, 1.3)}
+"""Frequency bands [Hz] of the in-plane tip response at 12.1 rpm: 1P (0.2 Hz, gravity), the
+flap mode seen through the flap-edge coupling (0.74 Hz rotating), the edgewise mode (1.1 Hz)."""
+
+
 def peak_frequency(x, dt: float, f_lo: float, f_hi: float) -> float:
     """Frequency [Hz] of the largest spectral peak of x in [f_lo, f_hi]: Hann window, zero-padded
     to 8x the next power of two, refined by a parabola through the log amplitudes of the peak bin
@@ -155,10 +160,14 @@ def response_metrics(res, rpm: float, blade: int = 1) -> dict:
         k1 = np.argmin(np.abs(f - f1p))
         pk = peak_frequency(x, dt, *((0.8, 1.4) if key == "in_plane" else (0.55, 0.95)))
         X = np.fft.rfft(x - x.mean())
-        hi = np.fft.irfft(X * (np.fft.rfftfreq(x.size, dt) > 2.0), x.size)
+        fx = np.fft.rfftfreq(x.size, dt)
+        hi = np.fft.irfft(X * (fx > 2.0), x.size)
+        bands = {name: float(np.std(np.fft.irfft(X * ((fx >= lo) & (fx < hi_)), x.size)))
+                 for name, (lo, hi_) in BANDS_HZ.items()}
         out[key] = {"std": float(np.std(x)), "peak": float(np.max(np.abs(x))), "p2p": float(np.ptp(x)),
                     "mean": float(np.mean(x)), "amp_1p": float(np.max(a[max(k1 - 2, 0):k1 + 3])),
-                    "mode_peak_hz": float(pk), "std_above_2hz": float(np.std(hi))}
+                    "mode_peak_hz": float(pk), "std_above_2hz": float(np.std(hi)),
+                    "band_std": bands}
     return out
 
 
@@ -444,6 +453,25 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                 if label.startswith("ccatmd") and "reduced_paper_cable" in metrics[label]:
                     rp = reduction_percent(metrics[label]["reduced_paper_cable"], metrics["none"]["reduced"], stat)
                     metrics[label]["reduction_percent"][stat]["reduced_paper_cable"] = rp
+
+    # ---- where the in-plane response sits, and what the devices do to each part -----------------
+    if "none" in metrics:
+        for model in ("reduced", "multibody"):
+            b0 = metrics["none"][model]["in_plane"]["band_std"]
+            var = metrics["none"][model]["in_plane"]["std"] ** 2
+            parts = ", ".join(f"{k} {100 * v**2 / var:.0f} %" for k, v in b0.items())
+            red = []
+            for label in metrics:
+                if label == "none" or model not in metrics[label]:
+                    continue
+                b = metrics[label][model]["in_plane"]["band_std"]
+                red.append(f"{label} " + "/".join(f"{100 * (1 - b[k] / b0[k]):+.0f}" for k in b0))
+            findings.append({"name": f"in_plane_bands.{model}", "value": b0["edge"], "unit": "m",
+                             "detail": {lab: metrics[lab][model]["in_plane"]["band_std"] for lab in metrics
+                                        if model in metrics[lab]},
+                             "text": f"{model}: the uncontrolled in-plane tip variance lies in the bands {parts} "
+                                     f"(the rest between them); std reduction per band (%, {'/'.join(b0)}): "
+                                     + "; ".join(red)})
 
     # ---- explanation of a frequency gap --------------------------------------------------------
     fr, fm = freqs["reduced"]["rotating"]["blade_in_plane_hz"], freqs["multibody"]["rotating"]["blade_in_plane_hz"]

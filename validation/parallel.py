@@ -46,8 +46,11 @@ def run_jobs(jobs: dict, workers: int, progress: bool = True, label: str = "runs
     out = {}
     t0 = time.perf_counter()
     with local_client(min(workers, len(jobs))) as client:
-        futs = {client.submit(fn, *a, pure=False, key=f"ccatmd-{i}", **kw): k
-                for i, (k, (fn, a, kw)) in enumerate(jobs.items())}
+        futs = {}
+        for i, (k, (fn, a, kw)) in enumerate(jobs.items()):
+            # large arguments (cases with their load arrays) go to the workers as data, not in the graph
+            a = [x if isinstance(x, (int, float, str, bool, type(None))) else client.scatter(x) for x in a]
+            futs[client.submit(fn, *a, pure=False, key=f"ccatmd-{i}", **kw)] = k
         if progress:
             _progress(label, 0, len(jobs), t0)
         for fut in as_completed(list(futs)):

@@ -34,9 +34,11 @@ def rerun_executable() -> str | None:
 
 ROTOR_ROOT = "rotor"
 
-VIEW_RATE_HZ = 20.0
+VIEW_RATE_HZ = 12.5
 """Rate of the series logged to a recording [Hz]: every mode of interest lies below 3 Hz (blade
-flap 0.7, edge 1.1, second flap about 2 Hz, tower 0.3 Hz), a tenth or less of it (Nyquist 10 Hz)."""
+flap 0.7, edge 1.1, second flap about 2 Hz, tower 0.3 Hz), under half its Nyquist 6.25 Hz (11
+samples per edgewise period). At 20 Hz the full validation's recording was 71 MB (32 bytes a
+sample with time and row id); at 12.5 Hz it stays under 60 MB."""
 
 
 ROTOR_RATE_HZ = 5.0
