@@ -138,7 +138,8 @@ def test_paper_command_writes_the_side_by_side_table(tmp_path, capsys):
 def test_full_validation_600_s(nrel):
     # the README's main job: five cases, 600 s, both models; every check evaluated, the ones the
     # issue names hold or fail with the physics named in the findings
-    v = run_validation(nrel, ValidationPlan(), verbose=False)
+    from validation.parallel import default_workers
+    v = run_validation(nrel, ValidationPlan(), verbose=False, workers=default_workers())
     by = {c.name: c for c in v["checks"]}
     assert all(isinstance(c.passed, bool) and np.isfinite(c.value) for c in v["checks"])
     for m in ("reduced", "multibody"):
@@ -148,3 +149,9 @@ def test_full_validation_600_s(nrel):
         assert not v["runs"][lab]["multibody"].failed
     names = {f["name"] for f in v["findings"]}
     assert "frequency_gap_vs_bandwidth" in names and "cable.ccatmd200.which_reduced_cable_model" in names
+    # the verdict is pinned: which checks fail, by name (validation/known_failures.py); a change of
+    # any verdict fails here and has to be looked at
+    from validation.known_failures import KNOWN_FAILURES
+    failing = {c.name for c in v["checks"] if not c.passed}
+    assert failing == set(KNOWN_FAILURES["full"]), (sorted(failing - set(KNOWN_FAILURES["full"])),
+                                                    sorted(set(KNOWN_FAILURES["full"]) - failing))

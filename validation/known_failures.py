@@ -1,9 +1,49 @@
 """Checks of `ccatmd validate` that fail for a known physical reason, with the finding that
-explains each (the pytest validation suite marks them xfail, strict: a check that starts to pass,
-or a new failure, has to be looked at). Keyed by plan ('full', 'quick'); filled from the
-numbers of the full run recorded in the README."""
+explains each (the pytest validation suite marks them xfail, strict: a check that starts to pass
+has to be looked at, and so does a new failure). Keyed by plan; the full plan's list is the
+verdict of 2026-12-16 (README, 600 s, seed 1), after the flap-edge sign fix (issue 11)."""
+
+_RITZ = ("one assumed shape per direction (paper Eq. 49) makes the reduced model's in-plane mode 1.1 % stiffer "
+         "than the beam (finding frequency_gap_vs_bandwidth)")
+_DRIFT = ("the 12 mHz in-plane frequency gap exceeds the 10.5 mHz half-power bandwidth at 0.48 % structural damping "
+          "with one-way aerodynamics, so the resonant parts drift out of phase (finding frequency_gap_vs_bandwidth)")
+_BANDS = ("the in-plane tip response is 1P gravity (70-87 % of its variance) and the flap mode seen through the "
+          "flap-edge coupling (9-23 %); the edgewise resonance the dampers act on is 0-4 %, so the total std/p2p "
+          "reductions are small differences of large numbers that the models do not share (finding in_plane_bands)")
+_TENSION = ("the steel cable's tension follows the blade's flap and in-plane motion; the reduced model's constant "
+            "tension does not matter for the response (finding cable.ccatmd200.elasticity)")
 
 KNOWN_FAILURES = {
-    "full": {},
-    "quick": {},
+    "full": {
+        "frequency.models_agree.rotating.blade_in_plane": _RITZ,
+        "frequency.stiffening_0_to_12.1rpm.blade_in_plane":
+            "edgewise stiffening 0.88 vs 0.71 %: the assumed shape's centrifugal and rotational-softening integrals "
+            "differ from the beam's (reduced model Southwell form, docs/derivation.md)",
+        "response.none.in_plane_correlation": _DRIFT,
+        "response.none.in_plane_mean":
+            "the reduced model's one shape per direction truncates the coupled static deflection: 15 % small against "
+            "a beam FE (finding mean_in_plane.split, docs/frames.md)",
+        "response.none.in_plane_mode_peak": _RITZ + "; the multibody's turbulent peak sits at its cyclic mode",
+        "response.tmd.in_plane_mode_peak": "with the TMD the 0.8-1.4 Hz band's largest peak is the coupled flap tail, "
+                                           "which differs between the models (finding in_plane_bands)",
+        "cable.ccatmd100.tension_constancy": _TENSION,
+        "cable.ccatmd200.tension_constancy": _TENSION,
+        "stroke.ccatmd200.multibody": "the weights are tuned on another realization (seed 1001) in the reduced model; "
+                                      "the multibody's higher blade modes push the stroke 1.5 % past the limit (an "
+                                      "end-stop hit, reported)",
+        "control.tmd.in_plane_p2p_reduction": _BANDS,
+        "control.tmd.in_plane_std_reduction": _BANDS,
+        "control.atmd.in_plane_p2p_reduction": _BANDS,
+        "control.atmd.in_plane_std_reduction": _BANDS,
+        "control.ccatmd100.in_plane_p2p_reduction": _BANDS,
+        "control.ccatmd100.in_plane_std_reduction": _BANDS,
+        "control.ccatmd200.in_plane_p2p_reduction": _BANDS,
+        "control.ccatmd200.in_plane_std_reduction": _BANDS,
+    },
+    "quick": {
+        "frequency.models_agree.rotating.blade_in_plane": _RITZ,
+        "frequency.stiffening_0_to_12.1rpm.blade_in_plane":
+            "edgewise stiffening 0.88 vs 0.71 %: the assumed shape's centrifugal and rotational-softening integrals "
+            "differ from the beam's",
+    },
 }
