@@ -466,6 +466,13 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
         print("", file=sys.stderr)
     wall = time.perf_counter() - wall0
     interrupted = interrupt_signal() is not None and drv.fail_msg.startswith("interrupted")
+    if failed and not interrupted and opt.step_multiple > 1 and "Newton" in drv.fail_msg:
+        # the long step can fail where an end stop is hit hard (its 50 Hz contact in one step):
+        # the case is run again at the case's own dt
+        res = simulate(case, replace(opt, step_multiple=1), raise_on_failure=raise_on_failure, q_pulse=q_pulse)
+        res.meta["step_fallback"] = f"at {case.dt_s * opt.step_multiple:g} s: {drv.fail_msg}; run again at {case.dt_s:g} s"
+        res.meta["wall_s"] += wall
+        return res
     if failed and raise_on_failure and not interrupted:
         raise SolverError(drv.fail_msg, float(drv.fail_t))
     t = case.time_s
