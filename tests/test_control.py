@@ -218,3 +218,16 @@ def test_paper_case_ordering_at_12_m_s(nrel):
         p2p[name] = st["tip_in_plane_m"]["p2p"]
         assert st["stroke_max_m"] <= 1.5
     assert p2p["cc200"] < p2p["cc100"] < p2p["atmd"] < p2p["tmd"] < p2p["none"]
+
+
+def test_own_tuning_puts_the_rotating_damper_at_the_models_own_in_plane_frequency(nrel):
+    # --tuning own: Luft damping at the reduced model's own rotating in-plane frequency (Floquet,
+    # 12.1 rpm), rotation-corrected; the damper's mode (the model's own frozen-time modes, blades
+    # stiffened so it decouples) sits there, 4-5 % above the paper's 6.67 rad/s
+    from reduced_model import natural_frequencies, system_for
+    from validation.runs import RunOptions, devices_for
+    f_own = natural_frequencies(system_for(Case(nrel, make_devices("none", nrel), rpm=12.1)))["blade_in_plane_hz"]
+    dev = devices_for(nrel, RunOptions(device="tmd", tuning="own"))
+    w = _damper_mode_rad_s(nrel, dev)
+    assert w == pytest.approx(2 * math.pi * f_own, rel=2e-3)
+    assert 1.03 < w / 6.67 < 1.06

@@ -181,6 +181,33 @@ def _corr(a, b):
     return float(np.dot(a, b) / math.sqrt(np.dot(a, a) * np.dot(b, b)))
 
 
+DETUNING_FACTORS = (0.9, 0.95, 0.975, 1.0, 1.025, 1.05, 1.1)
+
+
+def detuning_table(turbine, plan, loads) -> dict:
+    """The reduced model's passive TMD (Luft damping, rotation-corrected) tuned at factors of its
+    own rotating in-plane frequency, on the plan's loads: reductions of the blade-1 in-plane tip
+    std, p2p and edgewise-band std against the uncontrolled run; and the paper's 6.67 rad/s."""
+    from reduced_model import simulate as red_sim
+    from validation.runs import RunOptions, build_case, own_in_plane_rad_s
+    own = own_in_plane_rad_s(turbine, plan.rpm)
+    base = dict(wind_m_s=plan.wind_m_s, ti=plan.ti, seed=plan.seed, duration_s=plan.duration_s, rpm=plan.rpm,
+                cable="consistent")
+    none_case, _, _ = build_case(turbine, RunOptions(device="none", **base), loads=loads)
+    m0 = response_metrics(red_sim(none_case), plan.rpm)["in_plane"]
+
+    def row(tuning, w, factor):
+        case, _, _ = build_case(turbine, RunOptions(device="tmd", tuning=tuning, tmd_frequency_rad_s=w, **base),
+                                loads=loads)
+        m = response_metrics(red_sim(case), plan.rpm)["in_plane"]
+        return {"factor": factor, "tuning_rad_s": w,
+                "std_reduction_pct": 100 * (1 - m["std"] / m0["std"]),
+                "p2p_reduction_pct": 100 * (1 - m["p2p"] / m0["p2p"]),
+                "edge_band_std_reduction_pct": 100 * (1 - m["band_std"]["edge"] / m0["band_std"]["edge"])}
+    rows = [row("own", f * own, f) for f in DETUNING_FACTORS]
+    return {"own_rad_s": own, "rows": rows, "paper_6.67_rad_s": row("paper", 6.67, 6.67 / own)}
+
+
 def _frequency_gap_finding(freqs: dict, rpm: float) -> dict:
     """What the rotating in-plane frequency gap means, written from its sign and size."""
     fr, fm = freqs["reduced"]["rotating"]["blade_in_plane_hz"], freqs["multibody"]["rotating"]["blade_in_plane_hz"]
@@ -454,6 +481,20 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                     rp = reduction_percent(metrics[label]["reduced_paper_cable"], metrics["none"]["reduced"], stat)
                     metrics[label]["reduction_percent"][stat]["reduced_paper_cable"] = rp
 
+    # ---- detuning: the reduced model's TMD reduction against its tuning frequency ---------------
+    detuning = detuning_table(turbine, plan, loads)
+    best = max(detuning["rows"], key=lambda r: r["edge_band_std_reduction_pct"])
+    paper_row = detuning["paper_6.67_rad_s"]
+    findings.append({"name": "tmd_detuning", "value": best["tuning_rad_s"], "unit": "rad/s", "detail": detuning,
+                     "text": f"reduced model, TMD tuned (Luft, rotation-corrected) from 0.9 to 1.1 x its own in-plane "
+                             f"{detuning['own_rad_s']:.3f} rad/s: edgewise-band std reduction "
+                             + ", ".join(f"{r['factor']:g}x {r['edge_band_std_reduction_pct']:+.0f} %" for r in detuning["rows"])
+                             + f"; total std {min(r['std_reduction_pct'] for r in detuning['rows']):+.1f}.."
+                               f"{max(r['std_reduction_pct'] for r in detuning['rows']):+.1f} %. The paper's 6.67 rad/s "
+                               f"(no rotation correction, {100 * (6.67 / detuning['own_rad_s'] - 1):+.1f} % off) gives "
+                               f"{paper_row['edge_band_std_reduction_pct']:+.0f} % on the edgewise band, "
+                               f"{paper_row['std_reduction_pct']:+.1f} % on the total std"})
+
     # ---- where the in-plane response sits, and what the devices do to each part -----------------
     if "none" in metrics:
         for model in ("reduced", "multibody"):
@@ -484,6 +525,6 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                 c.note = (c.note + "; " if c.note else "") + (f"indicative: a {plan.duration_s:g} s record is too short for "
                                                               "this statistic (the full plan judges it)")
     passed = all(c.passed or c.indicative for c in checks)
-    return dict(checks=checks, findings=findings, calibrations=calibrations, frequencies=freqs, campbell=campbell, metrics=metrics,
+    return dict(checks=checks, findings=findings, calibrations=calibrations, detuning=detuning, frequencies=freqs, campbell=campbell, metrics=metrics,
                 runs=runs, loads=loads, passed=passed, wall_s=time.perf_counter() - t_start,
                 plan=asdict(plan), n_elements=mbo.n_elements, workers=max(workers, 1))

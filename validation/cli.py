@@ -539,7 +539,8 @@ def _device_args(p, stability=False):
     p.add_argument("--design", default="frozen", choices=("frozen", "averaged"), help="LQR design model")
     p.add_argument("--weights", default="stroke-aware", choices=("stroke-aware", "paper"),
                    help="LQR weights: the paper's Q = I (Eq. 50) or damper weights raised until strokes fit")
-    p.add_argument("--tuning", default="paper", choices=("paper", "den_hartog", "h2"), help="passive tuning")
+    p.add_argument("--tuning", default="paper", choices=("paper", "own", "den_hartog", "h2"),
+                   help="damper tuning: paper (Luft at 6.67 rad/s, the paper's blade), own (Luft at this model's own rotating in-plane frequency, rotation-corrected), den_hartog, h2")
     p.add_argument("--rotation-corrected", action="store_true",
                    help="add m Omega^2 to the blade damper stiffness (tuning in the rotating frame)")
     p.add_argument("--tmd-frequency", default=None, help="blade damper tuning frequency [Hz] or 1P")

@@ -96,6 +96,14 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
                 if seed == 1:
                     runs.setdefault(label, {})["reduced" if cab == "consistent" or dev != "ccatmd" else
                                                "reduced_paper_cable"] = r
+            # the same device tuned to this model's own in-plane frequency (the paper tuned to its own)
+            if dev == "none":
+                per_seed.setdefault(("reduced_own_tuning", seed), {})[label] = per_seed[("reduced_consistent_cable", seed)][label]
+            else:
+                case_own, _, _ = build_case(turbine, replace(o, tuning="own"), loads=loads_by[(wind, seed)],
+                                            design_loads=design_by[(wind, seed)])
+                per_seed.setdefault(("reduced_own_tuning", seed), {})[label] = _stats(
+                    red_sim(replace(case_own, cable_model="consistent")))
             if multibody and seed <= multibody_seeds:
                 from multibody_model import MultibodyOptions
                 from multibody_model import simulate as mb_sim
@@ -114,7 +122,7 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
             continue
         row = {"case": label, "device": dev, "tension_N": tension, "wind_m_s": wind, "ti": ti,
                "paper": PAPER_RESULTS.get(label, {}), "ours": {}}
-        for variant in ("reduced_paper_cable", "reduced_consistent_cable", "multibody"):
+        for variant in ("reduced_paper_cable", "reduced_consistent_cable", "reduced_own_tuning", "multibody"):
             vals = {}
             for (v, seed), st in per_seed.items():
                 if v != variant or label not in st:
@@ -148,12 +156,12 @@ def paper_markdown(p: dict, figures: dict, recording: str | None) -> str:
         out += [f"Recording: `{recording}`.", ""]
     keys = ("p2p_reduction_pct", "p2p_vs_tmd_pct", "p2p_vs_atmd_pct", "peak_reduction_pct", "std_reduction_pct",
             "out_of_plane_p2p_reduction_pct", "peak_force_N")
-    out += ["| case | quantity | paper | reduced, paper cable | reduced, consistent cable | multibody |",
-            "|---|---|---|---|---|---|"]
+    out += ["| case | quantity | paper | reduced, paper cable | reduced, consistent cable | reduced, own tuning "
+            "(consistent cable) | multibody |", "|---|---|---|---|---|---|---|"]
     for row in p["cases"]:
         for k in keys:
             cells = []
-            for variant in ("reduced_paper_cable", "reduced_consistent_cable", "multibody"):
+            for variant in ("reduced_paper_cable", "reduced_consistent_cable", "reduced_own_tuning", "multibody"):
                 s = row["ours"].get(variant, {}).get(k)
                 cells.append("-" if s is None else (f"{s['mean']:.1f} ± {s['std']:.1f}" if s["n"] > 1 else f"{s['mean']:.1f}"))
             if all(c == "-" for c in cells) and k not in row["paper"]:

@@ -42,6 +42,21 @@ def check_table(checks) -> str:
     return "\n".join(rows)
 
 
+def detuning_lines(d) -> list:
+    if not d:
+        return []
+    out = [f"## TMD detuning (reduced model; own in-plane frequency {d['own_rad_s']:.3f} rad/s)", "",
+           "| tuning | rad/s | in-plane std reduction | p2p reduction | edgewise-band std reduction |",
+           "|---|---|---|---|---|"]
+    for r in d["rows"]:
+        out.append(f"| {r['factor']:g} x own | {r['tuning_rad_s']:.3f} | {r['std_reduction_pct']:+.1f} % | "
+                   f"{r['p2p_reduction_pct']:+.1f} % | {r['edge_band_std_reduction_pct']:+.1f} % |")
+    p = d["paper_6.67_rad_s"]
+    out.append(f"| paper (no rotation correction) | 6.670 | {p['std_reduction_pct']:+.1f} % | "
+               f"{p['p2p_reduction_pct']:+.1f} % | {p['edge_band_std_reduction_pct']:+.1f} % |")
+    return out + [""]
+
+
 def calibration_table(cals) -> str:
     rows = ["| calibrated quantity | value | target | how |", "|---|---|---|---|"]
     for c in cals:
@@ -67,7 +82,7 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
         out.append(f"- **{f['name']}**: {f['text']}")
     out += ["", "## Checks", "", "Each tolerance has its reason in `validation/checks.py` (TOLERANCES).", "",
             check_table(v["checks"]), "", "## Calibrations (hold by construction, not checks)", "",
-            calibration_table(v.get("calibrations", [])), "", "## Frequencies (Hz)", "",
+            calibration_table(v.get("calibrations", [])), "", *detuning_lines(v.get("detuning")), "## Frequencies (Hz)", "",
             "| mode | reduced parked | multibody parked | reduced rotating | multibody rotating |", "|---|---|---|---|---|"]
     fr = v["frequencies"]
     for k in ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz", "tower_fore_aft_hz"):

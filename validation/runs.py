@@ -4,6 +4,7 @@ The controller is designed on the reduced model and handed, unchanged, to whiche
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, replace
 
@@ -19,7 +20,7 @@ __all__ = ["RunOptions", "build_case", "run_model", "MODELS", "WEIGHTS", "TUNING
 
 MODELS = ("reduced", "multibody")
 WEIGHTS = ("stroke-aware", "paper")
-TUNING_CHOICES = ("paper", "den_hartog", "h2")
+TUNING_CHOICES = ("paper", "own", "den_hartog", "h2")
 
 
 DESIGN_SEED_OFFSET = 1000
@@ -73,6 +74,13 @@ class RunOptions:
         return self
 
 
+def own_in_plane_rad_s(tb, rpm: float) -> float:
+    """The reduced model's own blade in-plane frequency [rad/s] at rpm (uncontrolled, Floquet)."""
+    from reduced_model import natural_frequencies, system_for
+    f = natural_frequencies(system_for(Case(tb, make_devices("none", tb), rpm=rpm)))["blade_in_plane_hz"]
+    return 2 * math.pi * f
+
+
 def devices_for(tb, o: RunOptions):
     kw = dict(mass_ratio=o.mass_ratio, location_fraction=o.location_fraction,
               rotation_corrected=o.rotation_corrected, rpm=o.rpm, cable_tension_n=o.tension_n or 1.0,
@@ -81,6 +89,15 @@ def devices_for(tb, o: RunOptions):
         kw["tuning_rad_s"] = o.tmd_frequency_rad_s
     if o.device == "none":
         return make_devices("none", tb)
+    if o.tuning == "own":
+        # the paper's Luft tuning, at this model's own rotating in-plane frequency (the paper tuned
+        # to its model's 6.67 rad/s; ours sits 4-6 % higher), with the rotation correction
+        if o.tmd_frequency_rad_s is None:
+            kw["tuning_rad_s"] = own_in_plane_rad_s(tb, o.rpm)
+        kw["rotation_corrected"] = True
+        if o.device == "ccatmd":
+            check_range("--tension", o.tension_n, 0.0, 1e7, "N", lo_open=True)
+        return make_devices(o.device, tb, tuning="paper", **kw)
     if o.tuning == "h2":
         from reduced_model.design import h2_tuned_devices
         return h2_tuned_devices(tb, o.device, **{k: v for k, v in kw.items() if k != "rpm"}, rpm=o.rpm)[0]
