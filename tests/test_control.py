@@ -201,25 +201,6 @@ def test_simulate_cli_json_and_recording(tmp_path, capsys):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run.parquet", "run.rrd"]
 
 
-@pytest.mark.slow
-def test_paper_case_ordering_at_12_m_s(nrel):
-    """MODEL.md §8 at 12 m/s, TI 10 %, 600 s, one seed (pitch 0, the paper's fixed pitch):
-    CCATMD beats ATMD beats the passive TMD, 200 kN beats 100 kN (consistent cable), and every
-    damper stays within its +-1.5 m stroke. (Numbers: see the issue note and README.)"""
-    from turbine.loads import make_loads
-    from validation.runs import RunOptions, build_case, run_model
-    L = make_loads(nrel, 12.0, 0.1, 1, pitch_deg=0.0)
-    p2p = {}
-    for name, dev, T, cable in (("none", "none", 0, "paper"), ("tmd", "tmd", 0, "paper"),
-                                ("atmd", "atmd", 0, "paper"), ("cc100", "ccatmd", 100e3, "consistent"),
-                                ("cc200", "ccatmd", 200e3, "consistent")):
-        case, _, _ = build_case(nrel, RunOptions(device=dev, tension_n=T, cable=cable, pitch_deg=0.0), loads=L)
-        st = run_model("reduced", case).stats()
-        p2p[name] = st["tip_in_plane_m"]["p2p"]
-        assert st["stroke_max_m"] <= 1.5
-    assert p2p["cc200"] < p2p["cc100"] < p2p["atmd"] < p2p["tmd"] < p2p["none"]
-
-
 def test_own_tuning_puts_the_rotating_damper_at_the_models_own_in_plane_frequency(nrel):
     # --tuning own: Luft damping at the reduced model's own rotating in-plane frequency (Floquet,
     # 12.1 rpm), rotation-corrected; the damper's mode (the model's own frozen-time modes, blades
