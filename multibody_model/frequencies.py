@@ -94,6 +94,47 @@ def fit_damped_frequency(x: np.ndarray, dt: float, f_lo: float, f_hi: float) -> 
     return float(fd), float(zw / wn) if np.isfinite(zw) else float("nan")
 
 
+def whirl_frequency(z: np.ndarray, dt: float, f_lo: float, f_hi: float) -> float:
+    """Signed frequency [Hz] of the largest peak of a complex signal z in [f_lo, f_hi] (both of one
+    sign: > 0 a whirl in the rotor's direction): Hann window, zero-padded x16, parabola through the
+    log amplitudes of the peak and its neighbours."""
+    z = np.asarray(z, dtype=complex) - np.mean(z)
+    nfft = 16 * int(2 ** math.ceil(math.log2(z.size)))
+    Z = np.abs(np.fft.fft(z * np.hanning(z.size), nfft))
+    f = np.fft.fftfreq(nfft, dt)
+    idx = np.flatnonzero((f >= min(f_lo, f_hi)) & (f <= max(f_lo, f_hi)))
+    k = idx[np.argmax(Z[idx])]
+    km, kp = (k - 1) % nfft, (k + 1) % nfft
+    l0, l1, l2 = np.log(Z[km]), np.log(Z[k]), np.log(Z[kp])
+    den = l0 - 2 * l1 + l2
+    shift = 0.5 * (l0 - l2) / den if den != 0 else 0.0
+    return float(f[k] + np.clip(shift, -0.5, 0.5) / (nfft * dt))
+
+
+def multiblade_from_decay(res, rpm: float, f_in0: float, f_out0: float) -> dict:
+    """Blade modes of a free decay in multi-blade coordinates, as reduced_model.modal.
+    multiblade_frequencies: collective from the blade mean (damped-sinusoid fit), backward and
+    forward whirl from z = (2/3) sum q_i exp(i psi_i) (complex spectrum: forward at f_r + 1P,
+    backward at -(f_r - 1P)); rotating_hz is the rotating-frame equivalent."""
+    dt = float(res.t[1] - res.t[0])
+    sl = res.t > 0.2
+    t = res.t[sl]
+    om = rpm * math.pi / 30
+    f1p = om / (2 * math.pi)
+    psi = res.meta.get("azimuth0_rad", 0.0) + om * t
+    out = {}
+    for d, f0 in (("in", f_in0), ("out", f_out0)):
+        q = np.array([res.dof(f"q{i}_{d}")[sl] for i in (1, 2, 3)])
+        col = fit_damped_frequency(q.mean(axis=0), dt, 0.8 * f0, 1.25 * f0)[0]
+        z = (2.0 / 3.0) * sum(q[i] * np.exp(1j * (psi + 2 * math.pi * i / 3)) for i in range(3))
+        fw = whirl_frequency(z, dt, 0.8 * f0 + f1p, 1.25 * f0 + f1p)
+        bw = whirl_frequency(z, dt, -(1.25 * f0 - f1p), -(0.8 * f0 - f1p))
+        out[d] = {"collective": {"fixed_hz": col, "rotating_hz": col},
+                  "backward_whirl": {"fixed_hz": abs(bw), "rotating_hz": abs(bw) + f1p},
+                  "forward_whirl": {"fixed_hz": fw, "rotating_hz": fw - f1p}}
+    return out
+
+
 def natural_frequencies(turbine, rpm: float, options: MultibodyOptions | None = None,
                         decay_s: float = 40.0) -> dict:
     """Same keys as reduced_model.natural_frequencies: '<group>_hz' (mean of the group's modes)
@@ -131,6 +172,7 @@ def natural_frequencies(turbine, rpm: float, options: MultibodyOptions | None = 
         fs = sorted(fit_damped_frequency(c, dt, 0.8 * f0, 1.25 * f0)[0] for c in comps(q))
         out[f"{g}_hz"] = float(np.mean(fs))
         out[f"{g}_all_hz"] = fs
+    out["multiblade"] = multiblade_from_decay(res, rpm, f_in0, f_out0)
     nac = turbine.nacelle
     for g, name, f0 in (("tower_side_side", "qn_in", nac.target_side_side_hz),
                         ("tower_fore_aft", "qn_out", nac.target_fore_aft_hz)):

@@ -145,3 +145,65 @@ def natural_frequencies(system: ReducedSystem, n_azimuth: int = 24) -> dict:
         out[f"{g}_all_hz"] = floq
     out["max_floquet_multiplier"] = float(np.max(np.abs(mu)))
     return out
+
+
+MBC_MODES = ("collective", "backward_whirl", "forward_whirl")
+
+
+def multiblade_frequencies(system: ReducedSystem, n_azimuth: int = 24) -> dict:
+    """Blade modes in multi-blade coordinates (Coleman transform, reduced_model/stability.py):
+    {'in'|'out': {'collective'|'backward_whirl'|'forward_whirl': {'fixed_hz', 'rotating_hz',
+    'mbc_average_rotating_hz'}}}.
+
+    The MBC state matrix (undamped, gyroscopic terms kept) is averaged over n_azimuth azimuths;
+    its eigenvectors name the modes. A cyclic mode whirls forward when its (zc, zs) vector turns
+    with the rotor: its fixed-frame frequency is the rotating one + 1P, backward - 1P. The
+    frequency itself is taken from the Floquet exponents (exact for the periodic system), on the
+    branch nearest the MBC estimate; the two agree to round-off here (tests/test_frequencies.py).
+    """
+    from .stability import mbc_state_matrix
+    s = system.gyroscopic_only()
+    rotating = s.omega > 0
+    T = s.period_s if rotating else 1.0
+    A = np.mean([mbc_state_matrix(s, k * T / n_azimuth) for k in range(n_azimuth if rotating else 1)], axis=0)
+    lam, vec = np.linalg.eig(A)
+    n = s.n
+    names = s.dof_names
+    trios = {"in": [names.index(x) for x in ("q1_in", "q2_in", "q3_in")],
+             "out": [names.index(x) for x in ("q1_out", "q2_out", "q3_out")]}
+    f1p = s.omega / (2 * np.pi)
+    cands = {d: {m: [] for m in MBC_MODES} for d in trios}
+    for k in np.flatnonzero(lam.imag > 1e-6):
+        v = vec[:n, k]
+        e = np.abs(v) ** 2
+        tot = e.sum()
+        f = lam[k].imag / (2 * np.pi)
+        for d, (i0, ic, is_) in trios.items():
+            col, cyc = e[i0] / tot, (e[ic] + e[is_]) / tot
+            if col > 0.5:
+                cands[d]["collective"].append((f, f))
+            elif cyc > 0.5:
+                if np.imag(np.conj(v[ic]) * v[is_]) < 0:      # (zc, zs) turns with the rotor
+                    cands[d]["forward_whirl"].append((f, f - f1p))
+                else:
+                    cands[d]["backward_whirl"].append((f, f + f1p))
+    if not rotating:       # parked: the cyclic pair is degenerate, no whirl direction
+        for d in cands:
+            cyc = cands[d]["backward_whirl"] + cands[d]["forward_whirl"]
+            cands[d]["backward_whirl"] = cands[d]["forward_whirl"] = [(f, f) for f, _ in cyc]
+    base = np.angle(floquet_multipliers(s, damped=False)) / (2 * np.pi * T) if rotating else None
+    out = {}
+    for d, by in cands.items():
+        out[d] = {}
+        for m, lst in by.items():
+            if not lst:
+                continue
+            f_fixed, f_rot = min(lst, key=lambda x: x[1])      # the first blade mode of that kind
+            f_exact = f_rot
+            if base is not None:
+                c = base + np.round((f_rot - base) * T) / T
+                f_exact = float(c[np.argmin(np.abs(c - f_rot))])
+            shift = {"collective": 0.0, "backward_whirl": -f1p, "forward_whirl": f1p}[m]
+            out[d][m] = {"fixed_hz": float(abs(f_exact + shift)), "rotating_hz": float(f_exact),
+                         "mbc_average_rotating_hz": float(f_rot)}
+    return out

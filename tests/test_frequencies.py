@@ -10,6 +10,7 @@ from reduced_model.modal import floquet_multipliers, frozen_modes, natural_frequ
 from reduced_model.parameters import build_parameters
 from reduced_model.statespace import ReducedSystem
 from turbine.constants import RPM_TO_RAD_S
+from turbine.case import Case
 from turbine.devices import make_devices
 from validation.cli import main
 
@@ -106,3 +107,37 @@ def test_floquet_multipliers_converge_under_step_refinement(nrel):
     e1, e2 = np.max(np.abs(a - c)), np.max(np.abs(b - c))
     assert e2 < 1e-8
     assert e1 / e2 > 10   # fourth order: about 16 with each halving
+
+
+def test_multiblade_modes_agree_with_the_floquet_frequencies(nrel):
+    # two methods on the same periodic system: the azimuth-averaged Coleman (MBC) eigenvalues and the
+    # Floquet exponents (monodromy); rotating-frame equivalents of collective / backward / forward whirl
+    from reduced_model import natural_frequencies, system_for
+    from reduced_model.modal import multiblade_frequencies
+    from turbine.devices import make_devices
+    sys_ = system_for(Case(nrel, make_devices("none", nrel), rpm=12.1, gravity=False))
+    mbc = multiblade_frequencies(sys_)
+    fl = natural_frequencies(sys_)
+    for d, key in (("in", "blade_in_plane_all_hz"), ("out", "blade_out_of_plane_all_hz")):
+        modes = ("collective", "backward_whirl", "forward_whirl")
+        # each MBC eigenvalue is a Floquet exponent of the periodic system (mod 1P) to round-off
+        for m in modes:
+            assert abs(mbc[d][m]["rotating_hz"] - mbc[d][m]["mbc_average_rotating_hz"]) < 1e-7
+        exact = [mbc[d][m]["rotating_hz"] for m in modes]
+        assert len({round(x, 9) for x in exact}) == 3
+        # and their mean is the blade frequency natural_frequencies reports (frozen-time branches)
+        assert np.mean(exact) == pytest.approx(np.mean(fl[key]), rel=1e-3)
+    # fixed frame: forward whirl = rotating + 1P, backward = rotating - 1P
+    f1p = 12.1 / 60
+    assert mbc["in"]["forward_whirl"]["fixed_hz"] == pytest.approx(mbc["in"]["forward_whirl"]["rotating_hz"] + f1p)
+    assert mbc["in"]["backward_whirl"]["fixed_hz"] == pytest.approx(mbc["in"]["backward_whirl"]["rotating_hz"] - f1p)
+
+
+def test_whirl_fit_recovers_known_whirls():
+    # a synthetic decaying forward whirl at +1.30 Hz and backward at -0.90 Hz in z = zc + i zs
+    from multibody_model.frequencies import whirl_frequency
+    dt = 0.01
+    t = np.arange(0, 40, dt)
+    z = np.exp((2j * np.pi * 1.30 - 0.03) * t) + 0.6 * np.exp((-2j * np.pi * 0.90 - 0.03) * t)
+    assert whirl_frequency(z, dt, 1.1, 1.5) == pytest.approx(1.30, abs=1e-3)
+    assert whirl_frequency(z, dt, -1.1, -0.7) == pytest.approx(-0.90, abs=1e-3)

@@ -272,6 +272,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     from reduced_model import natural_frequencies as red_freq_of
     from reduced_model import simulate as red_sim
     from reduced_model import system_for
+    from reduced_model.modal import MBC_MODES, multiblade_frequencies
     from turbine.case import Case
     from turbine.devices import make_devices
     from turbine.loads import make_loads
@@ -332,9 +333,21 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                 src = "paper Table 1" if k.startswith("blade") else "NREL Table 9-1"
                 checks.append(_rel(f"frequency.{model}.{state}.{k[:-3]}", freqs[model][state][k], ref, tk, "Hz",
                                    f"vs {src}"))
+    def red_mbc(rpm):
+        return multiblade_frequencies(system_for(Case(turbine, make_devices("none", turbine), rpm=rpm, gravity=False)))
+    mbc = {"reduced": red_mbc(plan.rpm), "multibody": freqs["multibody"]["rotating"]["multiblade"]}
     for state in ("parked", "rotating"):
         for k, tk in (("blade_in_plane_hz", "freq_models_in_plane"), ("blade_out_of_plane_hz", "freq_models_out_of_plane"),
                       ("tower_side_side_hz", "freq_models_tower"), ("tower_fore_aft_hz", "freq_models_tower")):
+            if state == "rotating" and k.startswith("blade"):
+                # like with like: each multi-blade mode against the same mode of the other model
+                d = "in" if k == "blade_in_plane_hz" else "out"
+                for mode in MBC_MODES:
+                    checks.append(_rel(f"frequency.models_agree.rotating.{k[:-3]}.{mode}",
+                                       mbc["reduced"][d][mode]["rotating_hz"], mbc["multibody"][d][mode]["rotating_hz"],
+                                       tk, "Hz", "rotating-frame equivalent of the multi-blade mode; reduced (value) "
+                                                 "vs multibody (reference)"))
+                continue
             checks.append(_rel(f"frequency.models_agree.{state}.{k[:-3]}", freqs["reduced"][state][k],
                                freqs["multibody"][state][k], tk, "Hz", "reduced (value) vs multibody (reference)"))
     for k in ("blade_in_plane_hz", "blade_out_of_plane_hz"):
@@ -351,6 +364,10 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         f = mb_out[("frequencies", rpm)]
         for k in keys:
             campbell["multibody"][k].append(f[k])
+    # the same in multi-blade coordinates (fixed-frame frequencies; the multibody's from its free decays)
+    campbell["multiblade"] = {"reduced": {str(r): red_mbc(r) for r in plan.campbell_rpm if r > 0},
+                              "multibody": {str(r): mb_out[("frequencies", r)]["multiblade"]
+                                            for r in plan.multibody_campbell_rpm if r > 0}}
 
     # ---- responses under identical loads ------------------------------------------------------
     runs: dict = {}

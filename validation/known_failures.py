@@ -15,7 +15,8 @@ _TENSION = ("the steel cable's tension follows the blade's flap and in-plane mot
 
 KNOWN_FAILURES = {
     "full": {
-        "frequency.models_agree.rotating.blade_in_plane": _RITZ,
+        "frequency.models_agree.rotating.blade_in_plane.collective": _RITZ + " (collective: 1.04 %)",
+        "frequency.models_agree.rotating.blade_in_plane.forward_whirl": _RITZ + " (forward whirl: 1.02 %)",
         "frequency.stiffening_0_to_12.1rpm.blade_in_plane":
             "edgewise stiffening 0.88 vs 0.71 %: the assumed shape's centrifugal and rotational-softening integrals "
             "differ from the beam's (reduced model Southwell form, docs/derivation.md)",
@@ -41,7 +42,8 @@ KNOWN_FAILURES = {
         "control.ccatmd200.in_plane_std_reduction": _BANDS,
     },
     "quick": {
-        "frequency.models_agree.rotating.blade_in_plane": _RITZ,
+        "frequency.models_agree.rotating.blade_in_plane.collective": _RITZ + " (collective: 1.04 %)",
+        "frequency.models_agree.rotating.blade_in_plane.forward_whirl": _RITZ + " (forward whirl: 1.02 %)",
         "frequency.stiffening_0_to_12.1rpm.blade_in_plane":
             "edgewise stiffening 0.88 vs 0.71 %: the assumed shape's centrifugal and rotational-softening integrals "
             "differ from the beam's",

@@ -42,6 +42,21 @@ def check_table(checks) -> str:
     return "\n".join(rows)
 
 
+def multiblade_lines(campbell) -> list:
+    mb = (campbell or {}).get("multiblade")
+    if not mb:
+        return []
+    out = ["## Blade modes in multi-blade coordinates (fixed-frame Hz; rotating-frame equivalent in brackets)", "",
+           "| rpm | model | in collective | in backward whirl | in forward whirl | out collective | out backward whirl | "
+           "out forward whirl |", "|---|---|---|---|---|---|---|---|"]
+    for model in ("reduced", "multibody"):
+        for r, f in mb.get(model, {}).items():
+            cells = [f"{f[d][m]['fixed_hz']:.4f} ({f[d][m]['rotating_hz']:.4f})" if m in f.get(d, {}) else "-"
+                     for d in ("in", "out") for m in ("collective", "backward_whirl", "forward_whirl")]
+            out.append(f"| {r} | {model} | " + " | ".join(cells) + " |")
+    return out + [""]
+
+
 def detuning_lines(d) -> list:
     if not d:
         return []
@@ -82,7 +97,8 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
         out.append(f"- **{f['name']}**: {f['text']}")
     out += ["", "## Checks", "", "Each tolerance has its reason in `validation/checks.py` (TOLERANCES).", "",
             check_table(v["checks"]), "", "## Calibrations (hold by construction, not checks)", "",
-            calibration_table(v.get("calibrations", [])), "", *detuning_lines(v.get("detuning")), "## Frequencies (Hz)", "",
+            calibration_table(v.get("calibrations", [])), "", *detuning_lines(v.get("detuning")),
+            *multiblade_lines(v.get("campbell")), "## Frequencies (Hz)", "",
             "| mode | reduced parked | multibody parked | reduced rotating | multibody rotating |", "|---|---|---|---|---|"]
     fr = v["frequencies"]
     for k in ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz", "tower_fore_aft_hz"):
