@@ -21,23 +21,37 @@ __all__ = ["floquet_stability", "coleman_matrix", "mbc_state_matrix"]
 STABLE_TOL = 1e-9
 
 
-def _closed_loop(case: Case, include_cable: bool):
+def _closed_loop(case: Case, include_cable: bool, aero_damping: np.ndarray | None = None):
     s = system_for(case)
     G = None
     if case.controller is not None:
         G = np.concatenate([case.controller.gain[:, s.active], case.controller.gain[:, 12 + s.active]], axis=1)
+    Ca = None
+    if aero_damping is not None:
+        # the quasi-steady aerodynamic damping (turbine/aero_damping.py) on each blade's (q_in, q_out)
+        Ca = np.zeros((s.n, s.n))
+        names = s.dof_names
+        for i in (1, 2, 3):
+            ix = [names.index(f"q{i}_in"), names.index(f"q{i}_out")]
+            Ca[np.ix_(ix, ix)] += np.asarray(aero_damping, dtype=float)
 
     def A(t):
         a = s.state_matrix(t, include_cable=include_cable)
+        if Ca is not None:
+            M, _, _ = s.mck(t)
+            a[s.n:, s.n:] -= np.linalg.solve(M, Ca)
         if G is not None:
             a = a - s.input_state_matrix(t) @ G
         return a
     return s, A
 
 
-def floquet_stability(case: Case, include_cable: bool = True, steps: int = 200) -> dict:
-    """Monodromy over one rotor period (parked: the eigenvalues of the constant A)."""
-    s, A = _closed_loop(case, include_cable)
+def floquet_stability(case: Case, include_cable: bool = True, steps: int = 200,
+                      aero_damping: np.ndarray | None = None) -> dict:
+    """Monodromy over one rotor period (parked: the eigenvalues of the constant A). aero_damping:
+    an optional (2, 2) blade aerodynamic damping matrix in (q_in, q_out) [N s/m], added to every
+    blade (quasi-steady, issue 12)."""
+    s, A = _closed_loop(case, include_cable, aero_damping)
     if s.omega == 0:
         lam = np.linalg.eigvals(A(0.0))
         mu = np.exp(lam)          # multipliers over 1 s
