@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .aero import RotorAero
-from .bem import solve_bem
+from .bem import _span_weights as _weights, solve_bem
 
 __all__ = ["frozen_induction_loads", "SectionDerivatives", "section_load_derivatives", "modal_aero_damping",
            "blade_mode_damping"]
@@ -70,18 +70,6 @@ def section_load_derivatives(aero: RotorAero, wind_m_s: float, rpm: float, pitch
     (nip, tip_), (nim, tim) = f(0.0, dv), f(0.0, -dv)
     return SectionDerivatives(aero.span_m.copy(), (nop - nom) / (2 * dv), (nip - nim) / (2 * dv),
                               (top - tom) / (2 * dv), (tip_ - tim) / (2 * dv), res.a, res.a_prime)
-
-
-def _weights(span: np.ndarray, g) -> np.ndarray:
-    """w with sum_k w_k d_k = int d(x) g(x) dx for d piecewise linear between the stations."""
-    w = np.zeros(span.size)
-    for k in range(span.size - 1):
-        xs = np.linspace(span[k], span[k + 1], 257)
-        h = (xs - span[k]) / (span[k + 1] - span[k])
-        gx = g(xs)
-        w[k] += np.trapezoid((1 - h) * gx, xs)
-        w[k + 1] += np.trapezoid(h * gx, xs)
-    return w
 
 
 def modal_aero_damping(blade, deriv: SectionDerivatives) -> np.ndarray:
