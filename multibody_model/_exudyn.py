@@ -1,5 +1,5 @@
-"""Which Exudyn build the model loads: exudynCPPfast (no range checks, AVX2; same results, about
-a quarter less wall time, benchmarks/README.md) unless CCATMD_EXUDYN_FAST=0 or exudyn was
+"""Which Exudyn build the model loads: exudynCPPfast (no range checks, AVX2; the same results to
+round-off, 1.17x faster on the 600 s benchmark, benchmarks/README.md) unless CCATMD_EXUDYN_FAST=0 or exudyn was
 imported before this package (then whatever build that import chose). The tests run the
 checked build (tests/conftest.py). Exudyn announces the fast build on stdout; that line is
 swallowed so `--json` output stays one JSON object."""
