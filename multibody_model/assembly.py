@@ -66,8 +66,9 @@ class MultibodyOptions:
             raise ModelInputError(f"n_elements = {self.n_elements} is outside 4..400")
         if self.cable not in CABLE_KINDS:
             raise ModelInputError(f"cable = {self.cable!r} is not one of {', '.join(CABLE_KINDS)}")
-        if self.step_multiple not in (1, 2, 3, 4):
-            raise ModelInputError(f"step_multiple = {self.step_multiple} is not one of 1, 2, 3, 4")
+        if self.step_multiple not in (1, 2):
+            raise ModelInputError(f"step_multiple = {self.step_multiple} is not 1 or 2 (a 0.04 s step does not "
+                                  "converge at the start, benchmarks/README.md)")
         if self.load_jacobian not in ("zero", "numerical"):
             raise ModelInputError(f"load_jacobian = {self.load_jacobian!r} is not one of zero, numerical")
         if not 0.0 <= self.spectral_radius <= 1.0:

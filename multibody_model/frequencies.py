@@ -111,17 +111,18 @@ def whirl_frequency(z: np.ndarray, dt: float, f_lo: float, f_hi: float) -> float
     return float(f[k] + np.clip(shift, -0.5, 0.5) / (nfft * dt))
 
 
-def multiblade_from_decay(res, rpm: float, f_in0: float, f_out0: float) -> dict:
+def multiblade_from_decay(res, rpm: float, f_in0: float, f_out0: float, azimuth0_rad: float = 0.0) -> dict:
     """Blade modes of a free decay in multi-blade coordinates, as reduced_model.modal.
     multiblade_frequencies: collective from the blade mean (damped-sinusoid fit), backward and
     forward whirl from z = (2/3) sum q_i exp(i psi_i) (complex spectrum: forward at f_r + 1P,
-    backward at -(f_r - 1P)); rotating_hz is the rotating-frame equivalent."""
+    backward at -(f_r - 1P)); rotating_hz is the rotating-frame equivalent. azimuth0_rad: blade 1's
+    azimuth at t = 0 of the run."""
     dt = float(res.t[1] - res.t[0])
     sl = res.t > 0.2
     t = res.t[sl]
     om = rpm * math.pi / 30
     f1p = om / (2 * math.pi)
-    psi = res.meta.get("azimuth0_rad", 0.0) + om * t
+    psi = azimuth0_rad + om * t
     out = {}
     for d, f0 in (("in", f_in0), ("out", f_out0)):
         q = np.array([res.dof(f"q{i}_{d}")[sl] for i in (1, 2, 3)])
@@ -172,7 +173,7 @@ def natural_frequencies(turbine, rpm: float, options: MultibodyOptions | None = 
         fs = sorted(fit_damped_frequency(c, dt, 0.8 * f0, 1.25 * f0)[0] for c in comps(q))
         out[f"{g}_hz"] = float(np.mean(fs))
         out[f"{g}_all_hz"] = fs
-    out["multiblade"] = multiblade_from_decay(res, rpm, f_in0, f_out0)
+    out["multiblade"] = multiblade_from_decay(res, rpm, f_in0, f_out0, case.azimuth0_rad)
     nac = turbine.nacelle
     for g, name, f0 in (("tower_side_side", "qn_in", nac.target_side_side_hz),
                         ("tower_fore_aft", "qn_out", nac.target_fore_aft_hz)):

@@ -7,7 +7,8 @@ settling time at speed, the loads held at their t = 0 values, the controller on.
 settling the cables' reference lengths are moved so each tension approaches T_cab (the cable is
 tensioned in operation; a preload on the undeformed blade would drop because the cable
 compresses the outer blade), and then left alone for CALIBRATION_FREE_S: the tension at t = 0
-is the settled state's, reported beside T_cab (a calibration, not a check). The azimuth at t = 0 is the case's azimuth0.
+is the settled state's, reported beside T_cab (a calibration, not a check). The azimuth at
+t = 0 is the case's azimuth0.
 """
 from __future__ import annotations
 
@@ -458,10 +459,9 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
         drv.fail_msg = f"solver stopped at t = {drv.fail_t:.3f} s (Newton did not converge)"
     if drv.fail_t is None:
         drv.finish()
-        drv.fill_between_steps()
     else:
         failed = True
-        drv.fill_between_steps()
+    drv.fill_between_steps()
     if opt.progress:
         print("", file=sys.stderr)
     wall = time.perf_counter() - wall0

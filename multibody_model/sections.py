@@ -68,10 +68,13 @@ def blade_beam_sections(turbine, n_elements: int, flap_hz: float, edge_hz: float
     # element means of the piecewise-linear distributions (the element mass is exact)
     fine = np.union1d(np.linspace(0.0, L, 40 * n_elements + 1), np.union1d(xs, x))
 
+    def element_mean(values, grid):
+        """Mean over each element of a function sampled on grid (trapezoid integral / length)."""
+        c = np.concatenate(([0.0], np.cumsum(0.5 * (values[1:] + values[:-1]) * np.diff(grid))))
+        return np.diff(np.interp(x, grid, c)) / np.diff(x)
+
     def interp(v):
-        vf = np.interp(fine, xs, v)
-        c = np.concatenate(([0.0], np.cumsum(0.5 * (vf[1:] + vf[:-1]) * np.diff(fine))))
-        return np.diff(np.interp(x, fine, c)) / np.diff(x)
+        return element_mean(np.interp(fine, xs, v), fine)
 
     fine_h = np.union1d(np.linspace(0.0, L, 400 * n_elements + 1), np.union1d(xs, x))
 
@@ -79,9 +82,7 @@ def blade_beam_sections(turbine, n_elements: int, flap_hz: float, edge_hz: float
         # a constant-strain element in series: le / int dx / EA(x) is its exact axial (torsional)
         # stiffness for the piecewise-linear EA; the arithmetic mean overstates it where EA drops
         # fast (the last 1.5 m: 10x)
-        inv = 1.0 / np.interp(fine_h, xs, np.asarray(v, dtype=float))
-        c = np.concatenate(([0.0], np.cumsum(0.5 * (inv[1:] + inv[:-1]) * np.diff(fine_h))))
-        return np.diff(x) / np.diff(np.interp(x, fine_h, c))
+        return 1.0 / element_mean(1.0 / np.interp(fine_h, xs, np.asarray(v, dtype=float)), fine_h)
     adj = deck.adj_mass
     ea = harmonic(rep.ea)
     zeta_f, zeta_e = deck.flap_damping_ratio, deck.edge_damping_ratio

@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from turbine.case import Case
+from turbine.errors import ModelInputError
 
 from .dofs import ALL_DOFS
 from .modal import monodromy
@@ -29,6 +30,10 @@ def _closed_loop(case: Case, include_cable: bool, aero_damping: np.ndarray | Non
     Ca = None
     if aero_damping is not None:
         # the quasi-steady aerodynamic damping (turbine/aero_damping.py) on each blade's (q_in, q_out)
+        aero_damping = np.asarray(aero_damping, dtype=float)
+        if aero_damping.shape != (2, 2) or not np.all(np.isfinite(aero_damping)):
+            raise ModelInputError(f"aero_damping must be a finite 2 x 2 matrix in (q_in, q_out) [N s/m], "
+                                  f"got shape {aero_damping.shape}")
         Ca = np.zeros((s.n, s.n))
         names = s.dof_names
         for i in (1, 2, 3):

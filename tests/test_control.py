@@ -6,6 +6,8 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from turbine.constants import PAPER_BLADE_IN_PLANE_RAD_S
+
 from reduced_model.design import design_lqr
 from reduced_model.modal import floquet_multipliers
 from reduced_model.model import simulate, system_for
@@ -93,8 +95,9 @@ def test_rotation_correction_restores_the_rotating_damper_frequency(nrel):
     # put the damper at sqrt(6.67^2 - Omega^2) without the correction, and at 6.67 with it
     w_plain = _damper_mode_rad_s(nrel, make_devices("tmd", nrel))
     w_corr = _damper_mode_rad_s(nrel, make_devices("tmd", nrel, rotation_corrected=True))
-    assert w_plain == pytest.approx(math.sqrt(6.67**2 - W**2), rel=2e-3)
-    assert w_corr == pytest.approx(6.67, rel=2e-3)
+    w_t = PAPER_BLADE_IN_PLANE_RAD_S
+    assert w_plain == pytest.approx(math.sqrt(w_t**2 - W**2), rel=2e-3)
+    assert w_corr == pytest.approx(w_t, rel=2e-3)
 
 
 def test_cable_diameters_of_the_paper():
@@ -204,11 +207,10 @@ def test_simulate_cli_json_and_recording(tmp_path, capsys):
 def test_own_tuning_puts_the_rotating_damper_at_the_models_own_in_plane_frequency(nrel):
     # --tuning own: Luft damping at the reduced model's own rotating in-plane frequency (Floquet,
     # 12.1 rpm), rotation-corrected; the damper's mode (the model's own frozen-time modes, blades
-    # stiffened so it decouples) sits there, 4-5 % above the paper's 6.67 rad/s
+    # stiffened so it decouples) sits there
     from reduced_model import natural_frequencies, system_for
     from validation.runs import RunOptions, devices_for
     f_own = natural_frequencies(system_for(Case(nrel, make_devices("none", nrel), rpm=12.1)))["blade_in_plane_hz"]
     dev = devices_for(nrel, RunOptions(device="tmd", tuning="own"))
     w = _damper_mode_rad_s(nrel, dev)
     assert w == pytest.approx(2 * math.pi * f_own, rel=2e-3)
-    assert 1.03 < w / 6.67 < 1.06

@@ -141,3 +141,26 @@ def test_whirl_fit_recovers_known_whirls():
     z = np.exp((2j * np.pi * 1.30 - 0.03) * t) + 0.6 * np.exp((-2j * np.pi * 0.90 - 0.03) * t)
     assert whirl_frequency(z, dt, 1.1, 1.5) == pytest.approx(1.30, abs=1e-3)
     assert whirl_frequency(z, dt, -1.1, -0.7) == pytest.approx(-0.90, abs=1e-3)
+
+
+def test_multiblade_labels_collapse_on_a_rigid_hub(nrel):
+    # an isotropic rotor on a rigid hub, no gravity: collective, backward and forward whirl are the
+    # same blade mode in the rotating frame (their rotating-frame equivalents coincide), and in
+    # the fixed frame the whirls sit at -1P and +1P from it: a swapped whirl sense would put a
+    # label 2P away
+    from reduced_model import system_for
+    from reduced_model import matrices as mx
+    from reduced_model.modal import multiblade_frequencies
+    from reduced_model.parameters import build_parameters
+    from reduced_model.statespace import ReducedSystem
+    p = build_parameters(nrel, make_devices("none", nrel), 12.1)
+    p[mx.P_G] = 0.0
+    p[mx.P_KNS] *= 1e8
+    p[mx.P_KNF] *= 1e8
+    mbc = multiblade_frequencies(ReducedSystem(p, False))
+    f1p = 12.1 / 60
+    for d in ("in", "out"):
+        f = {m: mbc[d][m]["rotating_hz"] for m in ("collective", "backward_whirl", "forward_whirl")}
+        assert max(f.values()) - min(f.values()) < 1e-6 * f["collective"], f
+        assert mbc[d]["forward_whirl"]["fixed_hz"] == pytest.approx(f["collective"] + f1p, rel=1e-6)
+        assert mbc[d]["backward_whirl"]["fixed_hz"] == pytest.approx(f["collective"] - f1p, rel=1e-6)

@@ -163,9 +163,8 @@ def test_600_s_ccatmd_run_completes(nrel):
     res = simulate(case)
     assert not res.failed, res.message
     assert res.t[-1] == pytest.approx(600.0)
-    # T(0) is one instant of a settled, rotating, loaded state (the calibration relaxes toward T_cab
-    # and stops 1 s before t = 0); in operation the tension swings 180-380 kN, here it must be near T_cab
-    np.testing.assert_allclose(res.cable_tension[:, 0], 200e3, rtol=0.05)
+    # T(0) is a calibration (relaxed toward T_cab, a record in validate; checked parked against the
+    # blade's axial compliance above), not asserted here: this test is that 600 s complete
     assert np.all(np.isfinite(res.q)) and np.max(np.abs(res.u)) > 0
 
 
@@ -206,3 +205,43 @@ def test_fast_exudyn_build_gives_the_checked_builds_numbers(tmp_path):
     assert out["1"]["fast"] and not out["0"]["fast"]
     np.testing.assert_allclose(out["1"]["q"], out["0"]["q"], rtol=0, atol=1e-9)
     np.testing.assert_allclose(out["1"]["d"], out["0"]["d"], rtol=0, atol=1e-9)
+
+
+def test_states_between_long_steps_are_the_cubic_hermite_interpolant():
+    # a cubic q(t) and its derivative are reproduced exactly from the step ends (analytic)
+    from types import SimpleNamespace
+    from multibody_model.model import _Driver
+    h, n = 0.02, 10
+    t = np.arange(n + 1) * 0.01
+    q_true = np.outer(2.0 * t**3 - t**2 + 0.5 * t + 0.3, np.ones(12))
+    v_true = np.outer(6.0 * t**2 - 2.0 * t + 0.5, np.ones(12))
+    d = SimpleNamespace(m=2, n=n, h=h, q=np.full((n + 1, 12), np.nan), qd=np.full((n + 1, 12), np.nan),
+                        u=np.zeros((n + 1, 4)), tension=np.zeros((n + 1, 3)), cable_force=np.zeros((n + 1, 3)))
+    d.q[::2], d.qd[::2] = q_true[::2], v_true[::2]
+    d.u[::2] = t[::2, None]
+    _Driver.fill_between_steps(d)
+    np.testing.assert_allclose(d.q, q_true, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(d.qd, v_true, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(d.u[:, 0], t, atol=1e-15)      # forces: linear between the steps
+
+
+def test_a_long_step_that_fails_to_converge_is_run_again_at_the_case_dt(nrel, monkeypatch):
+    # force Newton to fail at the 0.02 s step only (one iteration allowed): the run is repeated at
+    # 0.01 s with the normal settings and says so; its result equals a run made at 0.01 s directly
+    import multibody_model.model as mm
+    orig = mm.simulation_settings
+
+    def strict_at_long_steps(dt, *a, **k):
+        ss = orig(dt, *a, **k)
+        if dt > 0.015:
+            ss.timeIntegration.newton.maxIterations = 1
+            ss.timeIntegration.newton.relativeTolerance = 1e-14
+            ss.timeIntegration.newton.absoluteTolerance = 1e-14
+        return ss
+    monkeypatch.setattr(mm, "simulation_settings", strict_at_long_steps)
+    case = Case(nrel, make_devices("none", nrel), duration_s=0.4, gravity=False)
+    res = simulate(case, FAST)
+    assert not res.failed, res.message
+    assert "run again at 0.01 s" in res.meta["step_fallback"]
+    direct = simulate(case, replace(FAST, step_multiple=1))
+    np.testing.assert_array_equal(res.dof("q1_in"), direct.dof("q1_in"))

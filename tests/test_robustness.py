@@ -212,7 +212,11 @@ def test_no_pickle_eval_or_open_listeners_in_the_package():
         assert "0.0.0.0" not in src, f
     cli = (ROOT / "validation" / "cli.py").read_text()
     assert '"--bind", "127.0.0.1"' in cli                      # the web viewer
-    assert 'host="127.0.0.1"' in (ROOT / "validation" / "sweep.py").read_text()   # the local Dask cluster
+    # the local Dask cluster (sweep, validate, paper share validation/parallel.py) listens on loopback only
+    from validation.parallel import local_client
+    with local_client(1) as client:
+        assert client.scheduler.address.startswith("tcp://127.0.0.1:"), client.scheduler.address
+        assert all(w.startswith("tcp://127.0.0.1:") for w in client.scheduler_info()["workers"])
 
 
 def test_view_refuses_a_file_that_is_not_a_recording(tmp_path, capsys):
@@ -254,3 +258,19 @@ def test_sigterm_stops_a_multibody_run_as_interrupted(tmp_path):
     assert "interrupted by signal 15" in err, err
     assert "solver failure" not in err and "PreStepUserFunction" not in err, err
     assert not any(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("make,needle", [
+    (lambda: __import__("multibody_model").MultibodyOptions(step_multiple=4), "step_multiple"),
+    (lambda: __import__("multibody_model").MultibodyOptions(load_jacobian="guess"), "load_jacobian"),
+    (lambda: __import__("validation.runs", fromlist=["RunOptions"]).RunOptions(design_seed=-3).validate(), "design_seed"),
+])
+def test_bad_new_options_through_the_api(make, needle):
+    with pytest.raises(ModelInputError, match=needle):
+        make()
+
+
+def test_bad_aero_damping_matrix_is_refused(nrel):
+    from reduced_model.stability import floquet_stability
+    with pytest.raises(ModelInputError, match="aero_damping"):
+        floquet_stability(Case(nrel, make_devices("none", nrel)), aero_damping=np.ones(3))

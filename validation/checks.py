@@ -18,7 +18,8 @@ from dataclasses import asdict, dataclass, field, replace
 import numpy as np
 
 from turbine.constants import (NREL_BLADE_DAMPING_RATIO, NREL_TOWER_FA_HZ, NREL_TOWER_SS_HZ,
-                               PAPER_BLADE_IN_PLANE_HZ, PAPER_BLADE_OUT_OF_PLANE_HZ, RPM_TO_RAD_S)
+                               PAPER_BLADE_IN_PLANE_HZ, PAPER_BLADE_IN_PLANE_RAD_S, PAPER_BLADE_OUT_OF_PLANE_HZ,
+                               RPM_TO_RAD_S)
 
 __all__ = ["Check", "TOLERANCES", "run_validation", "response_metrics", "reduction_percent"]
 
@@ -131,21 +132,11 @@ flap mode seen through the flap-edge coupling (0.74 Hz rotating), the edgewise m
 
 
 def peak_frequency(x, dt: float, f_lo: float, f_hi: float) -> float:
-    """Frequency [Hz] of the largest spectral peak of x in [f_lo, f_hi]: Hann window, zero-padded
-    to 8x the next power of two, refined by a parabola through the log amplitudes of the peak bin
-    and its neighbours (the raw bin of a 60 s record is 17 mHz, 1.5 % of 1.1 Hz)."""
-    x = np.asarray(x, float) - np.mean(x)
-    nfft = 8 * int(2 ** math.ceil(math.log2(x.size)))
-    a = np.abs(np.fft.rfft(x * np.hanning(x.size), nfft))
-    f = np.fft.rfftfreq(nfft, dt)
-    idx = np.flatnonzero((f >= f_lo) & (f <= f_hi))
-    k = idx[np.argmax(a[idx])]
-    if 0 < k < a.size - 1 and np.all(a[k - 1:k + 2] > 0):
-        l0, l1, l2 = np.log(a[k - 1:k + 2])
-        den = l0 - 2 * l1 + l2
-        shift = 0.5 * (l0 - l2) / den if den != 0 else 0.0
-        return float(f[k] + np.clip(shift, -0.5, 0.5) * (f[1] - f[0]))
-    return float(f[k])
+    """Frequency [Hz] of the largest spectral peak of x in [f_lo, f_hi]: zero-padded Hann spectrum
+    refined by a parabola through the log amplitudes (the raw bin of a 60 s record is 17 mHz, 1.5 %
+    of 1.1 Hz); the same estimator as the multibody whirl fit."""
+    from multibody_model.frequencies import whirl_frequency
+    return whirl_frequency(x, dt, f_lo, f_hi)
 
 
 def response_metrics(res, rpm: float, blade: int = 1) -> dict:
@@ -205,7 +196,8 @@ def detuning_table(turbine, plan, loads) -> dict:
                 "p2p_reduction_pct": 100 * (1 - m["p2p"] / m0["p2p"]),
                 "edge_band_std_reduction_pct": 100 * (1 - m["band_std"]["edge"] / m0["band_std"]["edge"])}
     rows = [row("own", f * own, f) for f in DETUNING_FACTORS]
-    return {"own_rad_s": own, "rows": rows, "paper_6.67_rad_s": row("paper", 6.67, 6.67 / own)}
+    w_paper = PAPER_BLADE_IN_PLANE_RAD_S
+    return {"own_rad_s": own, "rows": rows, "paper_rad_s": w_paper, "paper": row("paper", w_paper, w_paper / own)}
 
 
 def _frequency_gap_finding(freqs: dict, rpm: float) -> dict:
@@ -436,8 +428,8 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
             T = case.devices.blade[0].cable_tension_n
             ten = m_.cable_tension
             calibrations.append({"name": f"cable.{label}.initial_tension", "value": float(np.mean(ten[:, 0])), "unit": "N",
-                                 "target": T, "how": "multibody: each cable's reference length is moved during the "
-                                 "pre-roll so its tension is T_cab at t = 0 (exact by construction)",
+                                 "target": T, "how": "multibody: each cable's reference length is relaxed toward T_cab "
+                                 "during the pre-roll and left alone for the last second (mean over blades)",
                                  "reference_length_change_m": m_.meta.get("cable_shortening_m"),
                                  "uncalibrated_preload_N": m_.meta.get("preload_only_tension_N")})
             checks.append(_max(f"cable.{label}.tension_constancy", float(np.max(np.abs(ten / T - 1))), "tension_constancy",
@@ -501,14 +493,15 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     # ---- detuning: the reduced model's TMD reduction against its tuning frequency ---------------
     detuning = detuning_table(turbine, plan, loads)
     best = max(detuning["rows"], key=lambda r: r["edge_band_std_reduction_pct"])
-    paper_row = detuning["paper_6.67_rad_s"]
+    paper_row = detuning["paper"]
     findings.append({"name": "tmd_detuning", "value": best["tuning_rad_s"], "unit": "rad/s", "detail": detuning,
                      "text": f"reduced model, TMD tuned (Luft, rotation-corrected) from 0.9 to 1.1 x its own in-plane "
                              f"{detuning['own_rad_s']:.3f} rad/s: edgewise-band std reduction "
                              + ", ".join(f"{r['factor']:g}x {r['edge_band_std_reduction_pct']:+.0f} %" for r in detuning["rows"])
                              + f"; total std {min(r['std_reduction_pct'] for r in detuning['rows']):+.1f}.."
-                               f"{max(r['std_reduction_pct'] for r in detuning['rows']):+.1f} %. The paper's 6.67 rad/s "
-                               f"(no rotation correction, {100 * (6.67 / detuning['own_rad_s'] - 1):+.1f} % off) gives "
+                               f"{max(r['std_reduction_pct'] for r in detuning['rows']):+.1f} %. The paper's "
+                               f"{detuning['paper_rad_s']:g} rad/s (no rotation correction, "
+                               f"{100 * (detuning['paper_rad_s'] / detuning['own_rad_s'] - 1):+.1f} % off) gives "
                                f"{paper_row['edge_band_std_reduction_pct']:+.0f} % on the edgewise band, "
                                f"{paper_row['std_reduction_pct']:+.1f} % on the total std"})
 

@@ -25,7 +25,6 @@ def rerun_executable() -> str | None:
     used without activating it)."""
     import shutil
     import sys
-    from pathlib import Path
     exe = shutil.which("rerun")
     if exe is None:
         cand = Path(sys.executable).parent / "rerun"
@@ -89,7 +88,7 @@ def log_rotor(rec, base: str, frames: dict) -> None:
     t = np.asarray(frames["t"])
     if t.size == 0:
         return
-    k = max(1, int(round(1.0 / (ROTOR_RATE_HZ * (t[1] - t[0]))))) if t.size > 1 else 1
+    k = view_step(float(t[1] - t[0]), ROTOR_RATE_HZ) if t.size > 1 else 1
     t = t[::k]
     idx = [rr.TimeColumn("sim_time", duration=t)]
     bl = np.asarray(frames["blades"], dtype=np.float32)[::k]

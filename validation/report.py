@@ -66,8 +66,8 @@ def detuning_lines(d) -> list:
     for r in d["rows"]:
         out.append(f"| {r['factor']:g} x own | {r['tuning_rad_s']:.3f} | {r['std_reduction_pct']:+.1f} % | "
                    f"{r['p2p_reduction_pct']:+.1f} % | {r['edge_band_std_reduction_pct']:+.1f} % |")
-    p = d["paper_6.67_rad_s"]
-    out.append(f"| paper (no rotation correction) | 6.670 | {p['std_reduction_pct']:+.1f} % | "
+    p = d["paper"]
+    out.append(f"| paper (no rotation correction) | {d['paper_rad_s']:.3f} | {p['std_reduction_pct']:+.1f} % | "
                f"{p['p2p_reduction_pct']:+.1f} % | {p['edge_band_std_reduction_pct']:+.1f} % |")
     return out + [""]
 

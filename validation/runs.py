@@ -66,6 +66,8 @@ class RunOptions:
         if self.tuning not in TUNING_CHOICES:
             raise ModelInputError(f"--tuning = {self.tuning!r} is not one of {', '.join(TUNING_CHOICES)}")
         check_range("--tension", self.tension_n, 0.0, 1e7, "N")
+        if self.design_seed is not None:
+            check_range("design_seed", self.design_seed, 0, 2**32 - 1)
         check_range("--rpm", self.rpm, 0.0, 20.0, "rpm")
         check_range("--mass-ratio", self.mass_ratio, 0.0, 0.2, lo_open=True)
         check_range("--stroke-limit", self.stroke_limit_m, 0.0, None, "m", lo_open=True)
@@ -89,21 +91,20 @@ def devices_for(tb, o: RunOptions):
         kw["tuning_rad_s"] = o.tmd_frequency_rad_s
     if o.device == "none":
         return make_devices("none", tb)
-    if o.tuning == "own":
-        # the paper's Luft tuning, at this model's own rotating in-plane frequency (the paper tuned
-        # to its model's 6.67 rad/s; ours sits 4-6 % higher), with the rotation correction
+    tuning = o.tuning
+    if tuning == "own":
+        # the paper's Luft tuning at this model's own rotating in-plane frequency (the paper tuned to
+        # its model's frequency; ours sits 4-6 % above the paper's), with the rotation correction
         if o.tmd_frequency_rad_s is None:
             kw["tuning_rad_s"] = own_in_plane_rad_s(tb, o.rpm)
         kw["rotation_corrected"] = True
-        if o.device == "ccatmd":
-            check_range("--tension", o.tension_n, 0.0, 1e7, "N", lo_open=True)
-        return make_devices(o.device, tb, tuning="paper", **kw)
-    if o.tuning == "h2":
+        tuning = "paper"
+    if tuning == "h2":
         from reduced_model.design import h2_tuned_devices
         return h2_tuned_devices(tb, o.device, **{k: v for k, v in kw.items() if k != "rpm"}, rpm=o.rpm)[0]
     if o.device == "ccatmd":
         check_range("--tension", o.tension_n, 0.0, 1e7, "N", lo_open=True)
-    return make_devices(o.device, tb, tuning=o.tuning, **kw)
+    return make_devices(o.device, tb, tuning=tuning, **kw)
 
 
 def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, object, dict]:
@@ -146,13 +147,10 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
             fb, _ = design_lqr(case, o.design)
         else:
             if design_loads is None:
-                fld = None
-                if o.bts:
-                    from turbine.turbulence import read_bts
-                    fld = read_bts(o.bts)      # a measured field has one realization: design on it
-                design_loads = make_loads(tb, o.wind_m_s, o.ti, o.seed if o.bts else o.design_seed_used, o.duration_s,
-                                          o.dt_s, o.rpm, o.pitch_deg, field_=fld,
-                                          allow_beyond_cut_out=o.allow_beyond_cut_out)
+                # a measured field (--bts) has one realization: the weights are tuned on it
+                design_loads = loads if o.bts else make_loads(
+                    tb, o.wind_m_s, o.ti, o.design_seed_used, o.duration_s, o.dt_s, o.rpm, o.pitch_deg,
+                    allow_beyond_cut_out=o.allow_beyond_cut_out)
             fb, rec = stroke_aware_lqr(replace(case, loads=design_loads.as_case_loads()), design=o.design)
             rec["design_seed"] = None if o.bts else o.design_seed_used
             info["stroke_aware"] = rec

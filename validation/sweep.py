@@ -8,6 +8,7 @@ can carry reductions. The table (one row per case) is written to <store>/sweep.p
 """
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import itertools
 import json
@@ -176,7 +177,9 @@ def run_sweep(specs: list[dict], store: Path, *, workers: int | None = None, sch
               resume: bool = True, progress: bool = True, limit: int | None = None) -> dict:
     """Run the missing cases on Dask, writing each row as it finishes. limit: stop after that many
     new cases (for tests of interruption)."""
-    from dask.distributed import Client, LocalCluster, as_completed
+    from dask.distributed import Client, as_completed
+
+    from validation.parallel import default_workers, local_client
     have = {p.stem for p in (store / "cases").glob("*.json")} if resume and (store / "cases").is_dir() else set()
     todo = [s for s in specs if s["key"] not in have]
     if limit is not None:
@@ -185,23 +188,19 @@ def run_sweep(specs: list[dict], store: Path, *, workers: int | None = None, sch
     t0 = time.perf_counter()
     failed = 0
     done = reused
-    cluster = None
     if todo:
-        if scheduler:
-            try:
-                client = Client(scheduler, timeout="20s")
-            except (OSError, ValueError, TypeError) as e:
-                raise ModelInputError(f"--scheduler = {scheduler!r}: cannot connect ({type(e).__name__}: "
-                                      f"{str(e).splitlines()[0] if str(e) else ''})") from None
-        else:
-            import os
-            n = workers or max(1, os.cpu_count() or 1)
-            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                   dashboard_address=None)
-            client = Client(cluster)
-        store.mkdir(parents=True, exist_ok=True)
-        (store / "cases").mkdir(exist_ok=True)
-        try:
+        with contextlib.ExitStack() as stack:
+            if scheduler:
+                try:
+                    client = Client(scheduler, timeout="20s")
+                except (OSError, ValueError, TypeError) as e:
+                    raise ModelInputError(f"--scheduler = {scheduler!r}: cannot connect ({type(e).__name__}: "
+                                          f"{str(e).splitlines()[0] if str(e) else ''})") from None
+                stack.callback(client.close)
+            else:
+                client = stack.enter_context(local_client(workers or default_workers()))
+            store.mkdir(parents=True, exist_ok=True)
+            (store / "cases").mkdir(exist_ok=True)
             futs = client.map(run_case, todo, pure=False, key=[f"case-{s['key']}" for s in todo])
             for fut in as_completed(futs):
                 try:
@@ -213,10 +212,6 @@ def run_sweep(specs: list[dict], store: Path, *, workers: int | None = None, sch
                 failed += bool(row.get("failed"))
                 if progress:
                     _progress(done, failed, len(specs), t0, reused)
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
         if progress:
             print("", file=sys.stderr)
     return dict(total=len(specs), computed=len(todo), reused=reused, failed=failed, wall_s=time.perf_counter() - t0)
