@@ -1,7 +1,6 @@
 """Pack a turbine, its devices and the run options into the reduced model's parameter vector."""
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -51,11 +50,7 @@ def build_parameters(turbine, devices: DeviceSet, rpm: float,
     p[mx.P_KEI], p[mx.P_KEO], p[mx.P_KC] = b.ke_in, b.ke_out, b.kc
     p[mx.P_KGI], p[mx.P_KGO] = b.kg_per_omega2_in, b.kg_per_omega2_out
     p[mx.P_KGRI], p[mx.P_KGRO] = b.kgr_per_g_in, b.kgr_per_g_out
-    # Eq. 18: C_b = 2 zeta_b / omega_b K_b, omega_b the lone blade's non-rotating frequency
-    w_in = math.sqrt(b.ke_in / b.m2_in)
-    w_out = math.sqrt(b.ke_out / b.m2_out)
-    p[mx.P_SBI] = math.sqrt(2 * b.damping_ratio_in / w_in)
-    p[mx.P_SBO] = math.sqrt(2 * b.damping_ratio_out / w_out)
+    p[mx.P_SBI], p[mx.P_SBO] = b.damping_scales()      # Eq. 18
     p[mx.P_MN] = nac.mass_kg
     p[mx.P_KNS], p[mx.P_KNF] = nac.k_side_side_n_m, nac.k_fore_aft_n_m
     p[mx.P_CNS], p[mx.P_CNF] = nac.c_side_side_n_s_m, nac.c_fore_aft_n_s_m

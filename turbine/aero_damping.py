@@ -93,8 +93,7 @@ def blade_mode_damping(blade, c_aero: np.ndarray | None, rpm: float) -> dict:
     M = np.diag([blade.m2_in, blade.m2_out])
     K = np.array([[blade.ke_in + om**2 * (blade.kg_per_omega2_in - blade.m2_in), blade.kc],
                   [blade.kc, blade.ke_out + om**2 * blade.kg_per_omega2_out]])
-    s = np.sqrt(np.array([2 * blade.damping_ratio_in / np.sqrt(blade.ke_in / blade.m2_in),
-                          2 * blade.damping_ratio_out / np.sqrt(blade.ke_out / blade.m2_out)]))
+    s = np.array(blade.damping_scales())
     Ke = np.array([[blade.ke_in, blade.kc], [blade.kc, blade.ke_out]])
     C = np.diag(s) @ Ke @ np.diag(s) + (np.zeros((2, 2)) if c_aero is None else c_aero)
     A = np.block([[np.zeros((2, 2)), np.eye(2)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]])

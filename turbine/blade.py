@@ -84,6 +84,13 @@ class BladeModalProperties:
     damping_ratio_in: float
     damping_ratio_out: float
 
+    def damping_scales(self) -> tuple[float, float]:
+        """(s_in, s_out) = sqrt(2 zeta / omega) of paper Eq. 18 (C_b = 2 zeta_b / omega_b K_b,
+        omega_b the lone blade's non-rotating frequency), so C_b = S K_b S with S = diag(s)."""
+        w_in = np.sqrt(self.ke_in / self.m2_in)
+        w_out = np.sqrt(self.ke_out / self.m2_out)
+        return float(np.sqrt(2 * self.damping_ratio_in / w_in)), float(np.sqrt(2 * self.damping_ratio_out / w_out))
+
     def nonrotating_frequency_hz(self, direction: str) -> float:
         """sqrt(ke/m2)/2pi of the lone clamped blade (no coupling, rotation or gravity)."""
         ke, m2 = (self.ke_in, self.m2_in) if direction == "in" else (self.ke_out, self.m2_out)
