@@ -24,15 +24,22 @@ import math
 import numba as nb
 import numpy as np
 
+from turbine.aero_coupling import add_generalized_damping, lookup
+
 from . import matrices as mx
 
-__all__ = ["newmark", "STATUS_OK", "STATUS_NONFINITE", "STATUS_DIVERGED", "STATUS_NEWTON"]
+__all__ = ["newmark", "one_way_arguments", "STATUS_OK", "STATUS_NONFINITE", "STATUS_DIVERGED", "STATUS_NEWTON"]
 
 STATUS_OK, STATUS_NONFINITE, STATUS_DIVERGED, STATUS_NEWTON = 0, 1, 2, 3
 _GAMMA, _BETA = 0.5, 0.25
 _N = 12
 _QN = 6
 _FAST = {"contract", "reassoc", "arcp", "nsz"}  # no nnan/ninf: the NaN checks must work
+
+
+def one_way_arguments():
+    """newmark's trailing (wind, tab, tab_w0, tab_dw, wts) for one-way loads."""
+    return np.zeros((0, 3, 1)), np.zeros((1, 2, 4)), 0.0, 1.0, np.zeros((1, 6))
 
 
 @nb.njit(cache=True)
@@ -108,6 +115,29 @@ def _system(t, p, pinned, Mf, Cf, Kf, ff):
 
 
 @nb.njit(cache=True)
+def _system_aero(t, step, p, pinned, Mf, Cf, Kf, ff, wind, tab, tab_w0, tab_dw, wts, d, Ca):
+    """_system plus the two-way aerodynamic damping at the step's station winds (turbine/
+    aero_coupling.py; wind has no rows when the loads are one-way)."""
+    if wind.shape[0] == 0:
+        _system(t, p, pinned, Mf, Cf, Kf, ff)
+        return
+    Cf[:, :] = 0.0      # the aerodynamic entries are not all among those mx.fill rewrites
+    _system(t, p, pinned, Mf, Cf, Kf, ff)
+    lookup(tab, tab_w0, tab_dw, wind[step], d)
+    Ca[:, :] = 0.0
+    om = p[mx.P_OMEGA]
+    cp = np.empty(3)
+    for i in range(3):
+        cp[i] = math.cos(om * t + p[mx.P_PSI0] + 2.0 * math.pi * i / 3.0)
+    add_generalized_damping(d, wts, cp, Ca)
+    for i in range(_N):
+        if not pinned[i]:
+            for j in range(_N):
+                if not pinned[j]:
+                    Cf[i, j] += Ca[i, j]
+
+
+@nb.njit(cache=True)
 def _jacobian(Mf, Cf, Kf, Jc, G, u_dof, sat, cq, cv, S):
     """S = M + cv C + cq (K - Jc) + B G for the unsaturated actuators."""
     for i in range(_N):
@@ -120,7 +150,8 @@ def _jacobian(Mf, Cf, Kf, Jc, G, u_dof, sat, cq, cv, S):
 
 
 @nb.njit(cache=True, fastmath=_FAST)
-def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u0):
+def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u0,
+            wind, tab, tab_w0, tab_dw, wts):
     """Integrate n_steps of size dt [s] from t = 0 over the 12 DOFs.
 
     p: parameter vector; pinned: (12,) bool, DOFs held at zero (absent dampers); F_ext:
@@ -128,6 +159,10 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     state; G: (4, 24) gain on [q; q'] (zeros = no control); u_limit: (4,) [N]; u_dof: (4,) DOF
     of each actuator (-1 = absent); max_abs: divergence bound on |q| [m]; u0: (4,) command
     offset [N], u = sat(u0 - G x) (u0 = G x_ref regulates about a reference state x_ref).
+    Two-way aerodynamics (turbine/aero_coupling.py): wind (n_steps+1, 3, n_s) the station winds
+    [m/s] (no rows: one-way), tab (n_s, n_u, 4) the section derivatives on the wind grid tab_w0 +
+    k tab_dw, wts (n_s, 6) the modal weights; the damping is implicit, its change from t = 0
+    off the nacelle side-to-side row and column is left to the Newton iteration.
     Returns (q, v (n_steps+1, 12), u (n_steps+1, 4), cable force on each damper (n_steps+1, 3)
     [N, positive = pulls the damper towards -d], status, failing step or -1).
     """
@@ -176,6 +211,10 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     tmp = np.zeros(_N)
     cq = _BETA * dt * dt
     cv = _GAMMA * dt
+    aero = wind.shape[0] > 0
+    d_aero = np.zeros((3, wts.shape[0], 4))
+    Ca = np.zeros((_N, _N))
+    dS = np.zeros((_N, _N))        # two-way: true-minus-used step matrix off the diagonal
     has_ctrl = False
     for k in range(4):
         for j in range(2 * _N):
@@ -183,7 +222,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
                 has_ctrl = True
 
     # --- t = 0: acceleration from the equations ------------------------------------------
-    _system(0.0, p, pinned, Mf, Cf, Kf, ff)
+    _system_aero(0.0, 0, p, pinned, Mf, Cf, Kf, ff, wind, tab, tab_w0, tab_dw, wts, d_aero, Ca)
     fc[:] = 0.0
     mx.cable_forces(q, p, fc, Jc, False)
     for k in range(4):
@@ -216,7 +255,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     # S0: the step matrix at t = 0 with gravity stiffness removed and the cable tangent at rest.
     g_saved = p[mx.P_G]
     p[mx.P_G] = 0.0
-    _system(0.0, p, pinned, Mf, Cf, Kf, ff)
+    _system_aero(0.0, 0, p, pinned, Mf, Cf, Kf, ff, wind, tab, tab_w0, tab_dw, wts, d_aero, Ca)
     p[mx.P_G] = g_saved
     Jc0[:, :] = 0.0
     fc[:] = 0.0
@@ -247,7 +286,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     # sparsity pattern of M, C, K (union over two generic times, gravity on)
     nz = np.zeros((_N, _N), dtype=np.bool_)
     for tt in (0.1234567, 1.7654321):
-        _system(tt, p, pinned, Mf, Cf, Kf, ff)
+        _system_aero(tt, 0, p, pinned, Mf, Cf, Kf, ff, wind, tab, tab_w0, tab_dw, wts, d_aero, Ca)
         for i in range(_N):
             for j in range(_N):
                 if Mf[i, j] != 0.0 or Cf[i, j] != 0.0 or Kf[i, j] != 0.0:
@@ -266,7 +305,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     fail = -1
     for step in range(1, NT):
         t = step * dt
-        _system(t, p, pinned, Mf, Cf, Kf, ff)
+        _system_aero(t, step, p, pinned, Mf, Cf, Kf, ff, wind, tab, tab_w0, tab_dw, wts, d_aero, Ca)
         for i in range(_N):
             qs[i] = q[i] + dt * v[i] + (0.5 - _BETA) * dt * dt * a[i]
             vs[i] = v[i] + (1.0 - _GAMMA) * dt * a[i]
@@ -302,6 +341,12 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
         # true-minus-used Jacobian on the diagonal (the gravity stiffness, left to the iteration)
         for i in range(_N):
             gdiag[i] = 0.0 if i == _QN else Slin[i, i] + BG[i, i] - cq * Jc0[i, i] - S0[i, i]
+        if aero:
+            for i in range(_N):
+                for kk in range(ptr[i], ptr[i + 1]):
+                    j = cols[kk]
+                    dS[i, j] = 0.0 if (i == j or i == _QN or j == _QN) else \
+                        Slin[i, j] + BG[i, j] - cq * Jc0[i, j] - S0[i, j]
         dense = False
         full = True
         for i in range(_N):   # initial guess: linear extrapolation of the acceleration
@@ -359,6 +404,9 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
                     if jc_row[i]:
                         for j in range(_N):
                             s += cq * Jc0[i, j] * da[j]
+                    if aero:
+                        for kk in range(ptr[i], ptr[i + 1]):
+                            s += dS[i, cols[kk]] * da[cols[kk]]
                     r[i] = -s
             if dense:
                 Jc[:, :] = 0.0

@@ -22,7 +22,7 @@ from scipy.linalg import expm
 from .statespace import ReducedSystem
 
 __all__ = ["MODE_GROUPS", "Mode", "frozen_modes", "monodromy", "floquet_multipliers",
-           "natural_frequencies"]
+           "natural_frequencies", "multiblade_frequencies", "damped_multiblade_modes", "MBC_MODES"]
 
 MODE_GROUPS = {
     "blade_in_plane": ("q1_in", "q2_in", "q3_in"),
@@ -150,6 +150,65 @@ def natural_frequencies(system: ReducedSystem, n_azimuth: int = 24) -> dict:
 MBC_MODES = ("collective", "backward_whirl", "forward_whirl")
 
 
+def _mbc_candidates(s: ReducedSystem, A: np.ndarray) -> dict:
+    """Blade modes of an MBC state matrix A by kind: {'in'|'out': {mode: [(fixed_hz, rotating_hz,
+    damping_ratio, share), ...]}} (see multiblade_frequencies); share: the mode's displacement
+    share in that kind's coordinates."""
+    lam, vec = np.linalg.eig(A)
+    n = s.n
+    names = s.dof_names
+    trios = {"in": [names.index(x) for x in ("q1_in", "q2_in", "q3_in")],
+             "out": [names.index(x) for x in ("q1_out", "q2_out", "q3_out")]}
+    f1p = s.omega / (2 * np.pi)
+    cands = {d: {m: [] for m in MBC_MODES} for d in trios}
+    for k in np.flatnonzero(lam.imag > 1e-6):
+        v = vec[:n, k]
+        e = np.abs(v) ** 2
+        tot = e.sum()
+        f = lam[k].imag / (2 * np.pi)
+        z = float(-lam[k].real / abs(lam[k]))
+        for d, (i0, ic, is_) in trios.items():
+            col, cyc = e[i0] / tot, (e[ic] + e[is_]) / tot
+            if col > 0.5:
+                cands[d]["collective"].append((f, f, z, col))
+            elif cyc > 0.5:
+                if np.imag(np.conj(v[ic]) * v[is_]) < 0:      # (zc, zs) turns with the rotor
+                    cands[d]["forward_whirl"].append((f, f - f1p, z, cyc))
+                else:
+                    cands[d]["backward_whirl"].append((f, f + f1p, z, cyc))
+    if s.omega == 0:       # parked: the cyclic pair is degenerate, no whirl direction
+        for d in cands:
+            cyc = cands[d]["backward_whirl"] + cands[d]["forward_whirl"]
+            cands[d]["backward_whirl"] = cands[d]["forward_whirl"] = [(f, f, z, e) for f, _, z, e in cyc]
+    return cands
+
+
+def damped_multiblade_modes(system: ReducedSystem, damping_of_t=None, n_azimuth: int = 24) -> dict:
+    """Blade modes with their damping ratios: {'in'|'out': {mode: {'rotating_hz', 'damping_ratio'}}}
+    from the MBC state matrix of the damped system (structural damping, Eq. 18-19) plus
+    damping_of_t(t) (an extra damping matrix on the active DOFs, e.g. stability.two_way_damping),
+    averaged over n_azimuth azimuths (exact for an isotropic rotor without gravity). Of each kind
+    the mode most in the blades' coordinates (the tower fore-aft mode also moves the collective
+    flap coordinate)."""
+    from .stability import mbc_state_matrix
+    s = system
+    T = s.period_s if s.omega > 0 else 1.0
+    mats = []
+    for k in range(n_azimuth if s.omega > 0 else 1):
+        t = k * T / n_azimuth
+        A = s.state_matrix(t)
+        if damping_of_t is not None:
+            M, _, _ = s.mck(t)
+            A[s.n:, s.n:] -= np.linalg.solve(M, damping_of_t(t))
+        mats.append(mbc_state_matrix(s, t, A))
+    cands = _mbc_candidates(s, np.mean(mats, axis=0))
+    out = {}
+    for d, by in cands.items():
+        out[d] = {m: dict(zip(("fixed_hz", "rotating_hz", "damping_ratio", "share"), max(lst, key=lambda x: x[3])))
+                  for m, lst in by.items() if lst}
+    return out
+
+
 def multiblade_frequencies(system: ReducedSystem, n_azimuth: int = 24) -> dict:
     """Blade modes in multi-blade coordinates (Coleman transform, reduced_model/stability.py):
     {'in'|'out': {'collective'|'backward_whirl'|'forward_whirl': {'fixed_hz', 'rotating_hz',
@@ -166,31 +225,8 @@ def multiblade_frequencies(system: ReducedSystem, n_azimuth: int = 24) -> dict:
     rotating = s.omega > 0
     T = s.period_s if rotating else 1.0
     A = np.mean([mbc_state_matrix(s, k * T / n_azimuth) for k in range(n_azimuth if rotating else 1)], axis=0)
-    lam, vec = np.linalg.eig(A)
-    n = s.n
-    names = s.dof_names
-    trios = {"in": [names.index(x) for x in ("q1_in", "q2_in", "q3_in")],
-             "out": [names.index(x) for x in ("q1_out", "q2_out", "q3_out")]}
+    cands = _mbc_candidates(s, A)
     f1p = s.omega / (2 * np.pi)
-    cands = {d: {m: [] for m in MBC_MODES} for d in trios}
-    for k in np.flatnonzero(lam.imag > 1e-6):
-        v = vec[:n, k]
-        e = np.abs(v) ** 2
-        tot = e.sum()
-        f = lam[k].imag / (2 * np.pi)
-        for d, (i0, ic, is_) in trios.items():
-            col, cyc = e[i0] / tot, (e[ic] + e[is_]) / tot
-            if col > 0.5:
-                cands[d]["collective"].append((f, f))
-            elif cyc > 0.5:
-                if np.imag(np.conj(v[ic]) * v[is_]) < 0:      # (zc, zs) turns with the rotor
-                    cands[d]["forward_whirl"].append((f, f - f1p))
-                else:
-                    cands[d]["backward_whirl"].append((f, f + f1p))
-    if not rotating:       # parked: the cyclic pair is degenerate, no whirl direction
-        for d in cands:
-            cyc = cands[d]["backward_whirl"] + cands[d]["forward_whirl"]
-            cands[d]["backward_whirl"] = cands[d]["forward_whirl"] = [(f, f) for f, _ in cyc]
     base = np.angle(floquet_multipliers(s, damped=False)) / (2 * np.pi * T) if rotating else None
     out = {}
     for d, by in cands.items():
@@ -198,7 +234,7 @@ def multiblade_frequencies(system: ReducedSystem, n_azimuth: int = 24) -> dict:
         for m, lst in by.items():
             if not lst:
                 continue
-            f_fixed, f_rot = min(lst, key=lambda x: x[1])      # the first blade mode of that kind
+            f_fixed, f_rot, _, _ = min(lst, key=lambda x: x[1])      # the first blade mode of that kind
             f_exact = f_rot
             if base is not None:
                 c = base + np.round((f_rot - base) * T) / T

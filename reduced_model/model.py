@@ -5,13 +5,14 @@ import time
 
 import numpy as np
 
+from turbine.aero_coupling import modal_weights
 from turbine.case import Case
 from turbine.errors import SolverError
 from turbine.result import SimulationResult, package_version
 
 from . import matrices as mx
 from .dofs import ACTUATORS, ALL_DOFS, D, DN_IN
-from .integrator import STATUS_DIVERGED, STATUS_NEWTON, STATUS_NONFINITE, newmark
+from .integrator import STATUS_DIVERGED, STATUS_NEWTON, STATUS_NONFINITE, newmark, one_way_arguments
 from .parameters import ModelOptions, build_parameters
 from .statespace import ReducedSystem
 
@@ -40,6 +41,17 @@ def _external_forces(case: Case, t: np.ndarray) -> np.ndarray:
             raise KeyError(f"loads name an unknown DOF {name!r}")
         F[:, ALL_DOFS.index(name)] = v
     return F
+
+
+def _two_way_inputs(case: Case, t: np.ndarray):
+    """The integrator's two-way arguments: station winds on the run's grid, the derivative
+    table, the modal weights of this blade's shapes (empty arrays for one-way)."""
+    if case.aero != "two-way":
+        return one_way_arguments()
+    tab = case.loads.derivatives
+    b = case.turbine.blade
+    wts = modal_weights(tab.span_m, b.phi_in, b.phi_out)
+    return case.loads.wind_on_grid(t), tab.values, tab.wind0_m_s, tab.dwind_m_s, wts
 
 
 def static_equilibrium(p: np.ndarray, active: np.ndarray, t: float, F: np.ndarray,
@@ -111,9 +123,11 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
         u_lim[:3] = [b.force_limit_n for b in case.devices.blade]
         u_lim[3] = case.devices.nacelle.force_limit_n
     t0 = time.perf_counter()
+    wind, tab, w0, dw, wts = _two_way_inputs(case, t)
     qh, vh, uh, fch, status, fail = newmark(p, pinned, case.dt_s, case.n_steps, F, q0f, v0f,
                                             np.ascontiguousarray(G, dtype=float), u_lim, u_dof,
-                                            MAX_DISPLACEMENT_M, np.asarray(u0, dtype=float))
+                                            MAX_DISPLACEMENT_M, np.asarray(u0, dtype=float),
+                                            wind, tab, w0, dw, wts)
     wall = time.perf_counter() - t0
     n_ok = t.size if status == 0 else max(fail, 0)
     message = ""
@@ -143,6 +157,6 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
         dof_names=sys_.dof_names, u=uh[:n_ok].T.copy() if case.devices.has_dampers else np.zeros((0, n_ok)),
         actuator_names=ACTUATORS if case.devices.has_dampers else (),
         cable_force=fch[:n_ok].T.copy(), cable_tension=tension,
-        params=dict(device=case.devices.kind, rpm=case.rpm, cable=case.cable_model,
+        params=dict(device=case.devices.kind, rpm=case.rpm, cable=case.cable_model, aero=case.aero,
                     dt_s=case.dt_s, duration_s=case.duration_s),
         meta=meta, failed=status != 0, message=message)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from turbine.aero_coupling import generalized_damping, modal_weights
 from turbine.case import Case
 from turbine.errors import ModelInputError
 
@@ -17,9 +18,27 @@ from .modal import monodromy
 from .model import system_for
 from .statespace import ReducedSystem
 
-__all__ = ["floquet_stability", "coleman_matrix", "mbc_state_matrix"]
+__all__ = ["floquet_stability", "coleman_matrix", "mbc_state_matrix", "two_way_damping"]
 
 STABLE_TOL = 1e-9
+
+
+def two_way_damping(case: Case, system: ReducedSystem | None = None):
+    """C(t) [N s/m] on the system's active DOFs: the linearized two-way aerodynamic damping
+    (turbine/aero_coupling.py) at each station's time-mean wind (the same at every blade, so an
+    isotropic rotor), with the nacelle side-to-side coupling at the blades' azimuths at t."""
+    s = system or system_for(case)
+    tab = case.loads.derivatives
+    wind = np.asarray(case.loads.distributed["wind"], dtype=float).mean(axis=(0, 1))
+    w3 = np.tile(wind, (3, 1))
+    b = case.turbine.blade
+    wts = modal_weights(tab.span_m, b.phi_in, b.phi_out)
+    ix = np.ix_(s.active, s.active)
+
+    def C(t):
+        psi = s.omega * t + case.azimuth0_rad + 2 * np.pi * np.arange(3) / 3
+        return generalized_damping(tab, w3, wts, psi)[ix]
+    return C
 
 
 def _closed_loop(case: Case, include_cable: bool, aero_damping: np.ndarray | None = None):
@@ -28,6 +47,7 @@ def _closed_loop(case: Case, include_cable: bool, aero_damping: np.ndarray | Non
     if case.controller is not None:
         G = np.concatenate([case.controller.gain[:, s.active], case.controller.gain[:, 12 + s.active]], axis=1)
     Ca = None
+    Ca_t = two_way_damping(case, s) if case.aero == "two-way" and aero_damping is None else None
     if aero_damping is not None:
         # the quasi-steady aerodynamic damping (turbine/aero_damping.py) on each blade's (q_in, q_out)
         aero_damping = np.asarray(aero_damping, dtype=float)
@@ -42,9 +62,9 @@ def _closed_loop(case: Case, include_cable: bool, aero_damping: np.ndarray | Non
 
     def A(t):
         a = s.state_matrix(t, include_cable=include_cable)
-        if Ca is not None:
+        if Ca is not None or Ca_t is not None:
             M, _, _ = s.mck(t)
-            a[s.n:, s.n:] -= np.linalg.solve(M, Ca)
+            a[s.n:, s.n:] -= np.linalg.solve(M, Ca if Ca is not None else Ca_t(t))
         if G is not None:
             a = a - s.input_state_matrix(t) @ G
         return a
@@ -55,7 +75,7 @@ def floquet_stability(case: Case, include_cable: bool = True, steps: int = 200,
                       aero_damping: np.ndarray | None = None) -> dict:
     """Monodromy over one rotor period (parked: the eigenvalues of the constant A). aero_damping:
     an optional (2, 2) blade aerodynamic damping matrix in (q_in, q_out) [N s/m], added to every
-    blade (quasi-steady, issue 12)."""
+    blade (quasi-steady, issue 12); without it a two-way case (case.aero) gets two_way_damping."""
     s, A = _closed_loop(case, include_cable, aero_damping)
     if s.omega == 0:
         lam = np.linalg.eigvals(A(0.0))
@@ -98,11 +118,11 @@ def coleman_matrix(system: ReducedSystem, t: float):
     return T, Td
 
 
-def mbc_state_matrix(system: ReducedSystem, t: float) -> np.ndarray:
+def mbc_state_matrix(system: ReducedSystem, t: float, A: np.ndarray | None = None) -> np.ndarray:
     """The first-order system in multi-blade coordinates: z' = A_mbc z with x = blkdiag(T, T) z.
 
     x' = A x and x = P z give z' = P^-1 (A P - P') z. For an isotropic rotor without gravity
-    A_mbc does not depend on t.
+    A_mbc does not depend on t. A: the state matrix at t (default the system's own).
     """
     T, Td = coleman_matrix(system, t)
     n = system.n
@@ -121,7 +141,7 @@ def mbc_state_matrix(system: ReducedSystem, t: float) -> np.ndarray:
             Tdd[row, g[1]] = -system.omega**2 * np.cos(psi)
             Tdd[row, g[2]] = -system.omega**2 * np.sin(psi)
     Pd[n:, :n] = Tdd
-    A = system.state_matrix(t)
+    A = system.state_matrix(t) if A is None else A
     return np.linalg.solve(P, A @ P - Pd)
 
 

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .aero_coupling import check_aero_mode
 from .constants import MAX_ROTOR_SPEED_RPM, PAPER_ROTOR_SPEED_RPM
 from .devices import DeviceSet
 from .errors import ModelInputError, check_range
@@ -21,12 +22,27 @@ class GeneralizedLoads:
 
     names use the reduced model's DOF names (q1_in ... qn_out); DOFs not named get none.
     distributed (optional) holds the same loads as forces per unit length for a model that
-    applies them along the blade: keys 'pN', 'pT' [N/m] of shape (n_t, 3, n_station) and
-    'r_m' [m] the station positions from the blade root.
+    applies them along the blade: keys 'pN', 'pT' [N/m] of shape (n_t, 3, n_station),
+    'r_m' [m] the station positions from the blade root and 'wind' [m/s] (n_t, 3, n_station)
+    the undisturbed wind the stations see. derivatives (a turbine.aero_coupling.
+    SectionDerivativeTable) makes two-way coupling possible (Case.aero = 'two-way').
     """
     time_s: np.ndarray
     values: dict
     distributed: dict | None = None
+    derivatives: object | None = None
+
+    def wind_on_grid(self, t: np.ndarray) -> np.ndarray:
+        """The station winds (n_t, 3, n_station) [m/s] linearly interpolated onto the times t [s]."""
+        if self.distributed is None or "wind" not in self.distributed:
+            raise ModelInputError("aero = 'two-way' needs loads that carry the station winds (turbine.loads.make_loads)")
+        w = np.asarray(self.distributed["wind"], dtype=float)
+        tl = self.time_s
+        if w.shape[0] == t.size and tl.size == t.size and np.allclose(tl, t):
+            return np.ascontiguousarray(w)
+        idx = np.clip(np.searchsorted(tl, t), 1, tl.size - 1)
+        a = ((t - tl[idx - 1]) / (tl[idx] - tl[idx - 1]))[:, None, None]
+        return np.ascontiguousarray((1 - a) * w[idx - 1] + a * w[idx])
 
     def __post_init__(self):
         t = np.asarray(self.time_s, dtype=float)
@@ -89,6 +105,7 @@ class Case:
     damper_gravity: bool = True
     azimuth0_rad: float = 0.0
     initial: str = "static"          # 'static': equilibrium under the loads at t = 0; 'rest': zero
+    aero: str = "one-way"            # 'two-way': the blade's own velocity enters the inflow (turbine/aero_coupling.py)
     label: str = ""
     meta: dict = field(default_factory=dict)   # wind, seed, ... for the record
 
@@ -103,6 +120,12 @@ class Case:
             raise ModelInputError(f"initial = {self.initial!r} is not one of static, rest")
         if self.cable_model not in ("paper", "consistent"):
             raise ModelInputError(f"cable = {self.cable_model!r} is not one of paper, consistent")
+        check_aero_mode(self.aero)
+        if self.aero == "two-way":
+            if self.loads is None or self.loads.derivatives is None:
+                raise ModelInputError("aero = 'two-way' needs loads with section derivatives (turbine.loads.make_loads)")
+            if self.loads.distributed is None or "wind" not in self.loads.distributed:
+                raise ModelInputError("aero = 'two-way' needs loads that carry the station winds (turbine.loads.make_loads)")
         if self.controller is not None and not any(getattr(b, "active", False) for b in self.devices.blade):
             raise ModelInputError(f"device = {self.devices.kind!r} has no actuator for the controller")
 
@@ -122,7 +145,8 @@ class Case:
                                  devices=repr(self.devices), rpm=self.rpm, T=self.duration_s,
                                  dt=self.dt_s, cable=self.cable_model, g=self.gravity,
                                  dg=self.damper_gravity, psi0=self.azimuth0_rad, init=self.initial,
-                                 meta={k: str(v) for k, v in self.meta.items()}),
+                                 meta={k: str(v) for k, v in self.meta.items()},
+                                 **({"aero": self.aero} if self.aero != "one-way" else {})),
                             sort_keys=True).encode())
         if self.loads is not None:
             for k in sorted(self.loads.values):

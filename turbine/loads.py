@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .aero import RotorAero, load_rotor_aero
+from .aero_coupling import SectionDerivativeTable, derivative_table
 from .bem import _span_weights, solve_bem
 from .case import GeneralizedLoads
 from .constants import (GRAVITY_M_S2, NREL_CUT_IN_WIND_M_S, NREL_CUT_OUT_WIND_M_S,
@@ -60,10 +61,12 @@ class LoadSet:
     rpm: float
     pitch_deg: float
     meta: dict = field(default_factory=dict)
+    derivatives: SectionDerivativeTable | None = None   # for two-way coupling (turbine/aero_coupling.py)
 
     def as_case_loads(self) -> GeneralizedLoads:
         return GeneralizedLoads(self.t, dict(self.generalized),
-                                {"pN": self.pN, "pT": self.pT, "r_m": self.span_m})
+                                {"pN": self.pN, "pT": self.pT, "r_m": self.span_m, "wind": self.wind},
+                                self.derivatives)
 
 
 def _bem_table(aero, u_lo, u_hi, omega, pitch_rad, du=0.02):
@@ -134,7 +137,9 @@ def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float
     meta = dict(wind_m_s=wind_m_s, ti=ti, seed=seed, field=field_.source, n_grid=n_grid,
                 shear_exponent=shear_exponent, field_wall_s=t_field,
                 wall_s=time.perf_counter() - t_wall, cut_in_m_s=NREL_CUT_IN_WIND_M_S, clipped_fraction=clipped)
-    return LoadSet(t, x, wind, pN, pT, gen, hub_t, rpm, pitch, meta)
+    table = derivative_table(aero, float(wind.min()), float(wind.max()), omega, np.radians(pitch))
+    meta["wall_s"] = time.perf_counter() - t_wall
+    return LoadSet(t, x, wind, pN, pT, gen, hub_t, rpm, pitch, meta, table)
 
 
 def gravity_generalized(turbine, t: np.ndarray, rpm: float, azimuth0_rad: float = 0.0) -> dict:

@@ -1,0 +1,64 @@
+"""Modal identification from a free decay: frequencies and damping ratios of a sum of damped
+sinusoids by the matrix pencil method (Hua & Sarkar, IEEE Trans. ASSP 38(5), 1990).
+
+Used on either model's free response (a pulsed run minus the same run unpulsed), where heavily
+damped modes (the aerodynamically damped flap mode, zeta ~ 0.5) decay within a cycle and a
+spectral peak no longer names them.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Pole", "matrix_pencil", "damped_mode_near"]
+
+
+@dataclass(frozen=True)
+class Pole:
+    frequency_hz: float      # damped frequency
+    damping_ratio: float
+    amplitude: float         # of the fitted component at the first sample
+
+    @property
+    def natural_hz(self) -> float:
+        return self.frequency_hz / math.sqrt(max(1e-300, 1.0 - self.damping_ratio**2))
+
+
+def matrix_pencil(x: np.ndarray, dt: float, order: int = 16, samples_per_s: float = 20.0) -> list[Pole]:
+    """The poles of x (sampled every dt [s]) as a sum of `order` complex exponentials; x is first
+    decimated (moving mean) to about samples_per_s. Returns the oscillatory poles (f > 0),
+    largest amplitude first."""
+    x = np.asarray(x, dtype=float)
+    m = max(1, int(round(1.0 / (samples_per_s * dt))))
+    n = x.size // m
+    y = x[: n * m].reshape(n, m).mean(axis=1)
+    h = dt * m
+    L = n // 3
+    if n < 3 * order or L <= order:
+        raise ValueError(f"a free decay of {n} samples is too short for model order {order}")
+    Y = np.lib.stride_tricks.sliding_window_view(y, L + 1)          # (n - L, L + 1) Hankel
+    _, sv, Vh = np.linalg.svd(Y, full_matrices=False)
+    V = Vh[:order].conj().T                                         # (L + 1, order)
+    z = np.linalg.eigvals(np.linalg.pinv(V[:-1]) @ V[1:])
+    # amplitudes by least squares on the Vandermonde matrix (with the moving mean's gain)
+    k = np.arange(n)[:, None]
+    Z = z[None, :] ** k
+    a = np.linalg.lstsq(Z, y.astype(complex), rcond=None)[0]
+    s = np.log(z.astype(complex)) / h
+    out = []
+    for sk, ak in zip(s, a):
+        w = abs(sk)
+        if sk.imag > 1e-9 and w > 0:
+            out.append(Pole(float(sk.imag / (2 * np.pi)), float(-sk.real / w), float(2 * abs(ak))))
+    return sorted(out, key=lambda p: -p.amplitude)
+
+
+def damped_mode_near(x: np.ndarray, dt: float, natural_hz: float, rel_band: float = 0.35, **kw) -> Pole:
+    """The largest pole of x whose natural frequency is within rel_band of natural_hz."""
+    poles = [p for p in matrix_pencil(x, dt, **kw) if abs(p.natural_hz / natural_hz - 1.0) <= rel_band
+             and 0.0 < p.damping_ratio < 1.0]
+    if not poles:
+        raise ValueError(f"no damped mode within {100 * rel_band:.0f} % of {natural_hz:.3f} Hz in the free decay")
+    return poles[0]
