@@ -142,7 +142,7 @@ def load_weights(x_nodes: np.ndarray, x_stations: np.ndarray) -> np.ndarray:
 
 def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: MultibodyOptions,
                    omega0_rad_s: float = 0.0, gravity: bool = True, damper_gravity: bool = True,
-                   station_r_m: np.ndarray | None = None) -> Assembly:
+                   station_r_m: np.ndarray | None = None, two_way: bool = False) -> Assembly:
     """The system in its reference configuration at azimuth psi_start, rotor speed omega0."""
     exu.special.beams.geometricallyExactLumpedMass = bool(options.lumped_mass)
     b = turbine.blade
@@ -323,6 +323,11 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
         jac = {"jacobianUserFunction": lambda mbs_, t, i, q, q_t, f2, f2t: zero}
     else:
         jac = {}
+    if two_way:
+        # the two-way aerodynamic damping (multibody_model/aero_coupling.py), set every step
+        d0 = exu.MatrixContainer()
+        d0.Initialize(asm.n_load, asm.n_load, False)
+        jac["dampingMatrix"] = d0
     asm.load_object = mbs.AddObject(ei.ObjectGenericODE2(nodeNumbers=all_nodes, forceVector=[0.0] * asm.n_load, **jac))
     asm.load_coord = (np.arange(3)[:, None, None] * nn * 6 + np.arange(nn)[None, :, None] * 6
                       + np.arange(3)[None, None, :])

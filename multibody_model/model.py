@@ -27,6 +27,7 @@ from turbine.errors import Interrupted, ModelInputError, SolverError, interrupt_
 from turbine.result import ACTUATOR_NAMES, DOF_NAMES, UNCONTROLLED_DOF_NAMES, SimulationResult, package_version
 
 from ._exudyn import FAST_BUILD
+from .aero_coupling import NodalAeroDamping
 from .assembly import Assembly, MultibodyOptions, build_assembly
 from .observe import Observer
 
@@ -142,6 +143,11 @@ class _Driver:
             self.FN = np.einsum("tbs,ks->tbk", pN, W)
             self.FT = np.einsum("tbs,ks->tbk", pT, W)
         self.force = np.zeros(asm.n_load)
+        self.aero = None
+        if case.aero == "two-way":
+            self.wind = case.loads.wind_on_grid(case.time_s)
+            self.aero = NodalAeroDamping(case.loads.derivatives, sec.x_nodes_m, case.turbine.hub_radius_m + sec.x_nodes_m,
+                                         asm.load_weights, asm.load_coord, asm.n_load)
         # controller: the collocated terms (own stroke and stroke rate) act through the damper's
         # spring and dashpot (implicit); the rest is applied each step (zero-order hold)
         self.G = None
@@ -196,10 +202,11 @@ class _Driver:
         self._pre_f = 1.0
 
     # ---- forces ---------------------------------------------------------------------------
-    def _set_loads(self, k_step: int, psi: float):
-        """Nodal forces for the coming step (step index k_step, azimuth psi at its end)."""
+    def _set_loads(self, k_step: int, psi: float, omega: float = 0.0):
+        """Nodal forces for the coming step (step index k_step, azimuth psi and rotor speed omega
+        [rad/s] at its end)."""
         pulse = self.pulse is not None and 0 < k_step * self.dt <= float(self.pulse.get("duration_s", 0.2)) + 1e-12
-        if self.FN is None and not pulse and not self._pulse_on:
+        if self.FN is None and not pulse and not self._pulse_on and self.aero is None:
             return
         k = min(max(k_step, 0), self.n)
         f = self.force
@@ -220,6 +227,9 @@ class _Driver:
                 f[lc[i, -1, 1]] += f_in * c
                 f[lc[i, -1, 2]] -= f_in * s
         self._pulse_on = pulse
+        if self.aero is not None:
+            D = self.aero.update(self.wind[k], psi, omega, f)
+            self.asm.mbs.SetObjectParameter(self.asm.load_object, "dampingMatrix", D)
         self.asm.mbs.SetObjectParameter(self.asm.load_object, "forceVector", f)
 
     def _set_dampers(self, x: np.ndarray):
@@ -312,6 +322,17 @@ class _Driver:
             return self.omega * tr * (s**3 - 0.5 * s**4)
         return self.omega * (0.5 * tr + tau - tr)
 
+    def speed(self, t: float) -> float:
+        """Rotor speed [rad/s] at case time t (the derivative of turned)."""
+        tau = t + self.t_pre
+        tr = self.opt.spin_up_s if self.omega > 0 else 0.0
+        if tau <= 0.0:
+            return 0.0
+        if tau < tr:
+            s = tau / tr
+            return self.omega * (3 * s**2 - 2 * s**3)
+        return self.omega
+
     # ---- the step hook ------------------------------------------------------------------------
     def pre_step(self, mbs, t_solver: float) -> bool:
         t = t_solver - self.t_pre           # case time at the start of the coming step
@@ -349,7 +370,7 @@ class _Driver:
         t1 = t + self.h
         turned = self.turned(t1)
         mbs.SetObjectParameter(self.asm.hub_drive, "offset", -turned)
-        self._set_loads(int(round(t1 / self.dt)) if t1 > 0 else 0, self.asm.psi_start + turned)
+        self._set_loads(int(round(t1 / self.dt)) if t1 > 0 else 0, self.asm.psi_start + turned, self.speed(t1))
         if self.has_d:
             self._set_dampers(self.obs.modal_state(qv, vv, (x, psi, psi_dot))[0] if self.G is not None else x)
         if self.progress and self.n > 0:
@@ -430,7 +451,8 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     psi_start = case.azimuth0_rad - spin_angle(omega, t_pre, opt.spin_up_s)
     r_st = case.loads.distributed["r_m"] if case.loads is not None and case.loads.distributed else None
     asm = build_assembly(case.turbine, case.devices, psi_start=psi_start, options=opt,
-                         gravity=case.gravity, damper_gravity=case.damper_gravity, station_r_m=r_st)
+                         gravity=case.gravity, damper_gravity=case.damper_gravity, station_r_m=r_st,
+                         two_way=case.aero == "two-way")
     drv = _Driver(case, asm, opt, t_pre)
     mbs = asm.mbs
     wall0 = time.perf_counter()

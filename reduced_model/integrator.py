@@ -39,7 +39,7 @@ _FAST = {"contract", "reassoc", "arcp", "nsz"}  # no nnan/ninf: the NaN checks m
 
 def one_way_arguments():
     """newmark's trailing (wind, tab, tab_w0, tab_dw, wts) for one-way loads."""
-    return np.zeros((0, 3, 1)), np.zeros((1, 2, 4)), 0.0, 1.0, np.zeros((1, 6))
+    return np.zeros((0, 3, 1)), np.zeros((1, 2, 4)), 0.0, 1.0, np.zeros((1, 9))
 
 
 @nb.njit(cache=True)
@@ -161,7 +161,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     offset [N], u = sat(u0 - G x) (u0 = G x_ref regulates about a reference state x_ref).
     Two-way aerodynamics (turbine/aero_coupling.py): wind (n_steps+1, 3, n_s) the station winds
     [m/s] (no rows: one-way), tab (n_s, n_u, 4) the section derivatives on the wind grid tab_w0 +
-    k tab_dw, wts (n_s, 6) the modal weights; the damping is implicit, its change from t = 0
+    k tab_dw, wts (n_s, 9) the modal weights; the damping is implicit, its change from t = 0
     off the nacelle side-to-side row and column is left to the Newton iteration.
     Returns (q, v (n_steps+1, 12), u (n_steps+1, 4), cable force on each damper (n_steps+1, 3)
     [N, positive = pulls the damper towards -d], status, failing step or -1).

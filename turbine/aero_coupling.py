@@ -11,9 +11,16 @@ kept to first order in it:
 
 pN0, pT0 the one-way loads (so zero velocity gives the one-way run exactly). The derivatives
 are central differences of the frozen-induction loads (turbine/aero_damping.py), tabulated per
-station on a uniform wind grid, so a model looks them up in O(1) per step. The neglected
-second-order term is (v/W)^2 relative: under 1e-3 for the tip velocities of a turbulent run
-(tests/test_aero_coupling.py against the nonlinear frozen-induction loads).
+station on a uniform wind grid, so a model looks them up in O(1) per step.
+
+What the first order leaves out (12 m/s, measured against the nonlinear frozen-induction loads,
+tests/test_aero_coupling.py; the relative error of an increment grows linearly with the
+velocity, as a second-order remainder does): tip velocities of 1 m/s in and out of plane
+together make the out-of-plane generalized force increment 1.1 % off and the in-plane one
+3.6 %; 3 m/s: 3 % and 12 %; a 5 m/s flap velocity alone an in-plane increment 21 % too large
+(the flap velocity turns the inflow angle, and pT is quadratic in it). Under 1 % of the mean
+loads, not negligible against the in-plane fluctuation it adds: a second-order or nonlinear
+evaluation is the next refinement.
 """
 from __future__ import annotations
 
@@ -34,8 +41,11 @@ AERO_MODES = ("one-way", "two-way")
 DERIVATIVES = ("dpN_dvout", "dpN_dvin", "dpT_dvout", "dpT_dvin")
 """Order of the last axis of SectionDerivativeTable.values [N/m per m/s]."""
 
-MODAL_WEIGHTS = ("phi_in2", "phi_in_phi_out", "phi_out2", "phi_in", "phi_out", "one")
-"""Order of modal_weights' columns: int L_s(x) f(x) dx for these f of the blade's mode shapes."""
+MODAL_WEIGHTS = ("A_in f_in", "A_in f_out", "A_out f_in", "A_out f_out", "A_in", "A_out", "A_1 f_in",
+                 "A_1 f_out", "A_1")
+"""Order of modal_weights' columns. A_f = int L_s(x) f(x) dx (the weights of the one-way
+generalized loads, L_s the hat function of station s) for f = phi_in, phi_out, 1; f_in, f_out the
+mode shapes at the station (where the section velocity is taken, as in the multibody model)."""
 
 
 def check_aero_mode(aero: str) -> str:
@@ -82,11 +92,14 @@ def derivative_table(aero: RotorAero, wind_lo: float, wind_hi: float, omega_rad_
 
 
 def modal_weights(span_m: np.ndarray, phi_in, phi_out) -> np.ndarray:
-    """(n_s, 6) in MODAL_WEIGHTS order: sum_s w[s, j] d_s = int d(x) f_j(x) dx for d linear
-    between the stations (how the one-way generalized loads are integrated, turbine/loads.py)."""
-    fs = (lambda s: phi_in(s) ** 2, lambda s: phi_in(s) * phi_out(s), lambda s: phi_out(s) ** 2,
-          phi_in, phi_out, np.ones_like)
-    return np.stack([_span_weights(span_m, f) for f in fs], axis=1)
+    """(n_s, 9) in MODAL_WEIGHTS order: the load increment d_s v(x_s) at each station, with v the
+    velocity there, integrated like the one-way loads (linear between the stations, turbine/loads.py)."""
+    a_in = _span_weights(span_m, phi_in)
+    a_out = _span_weights(span_m, phi_out)
+    a_1 = _span_weights(span_m, np.ones_like)
+    f_in, f_out = phi_in(span_m), phi_out(span_m)
+    return np.stack([a_in * f_in, a_in * f_out, a_out * f_in, a_out * f_out, a_in, a_out, a_1 * f_in,
+                     a_1 * f_out, a_1], axis=1)
 
 
 @nb.njit(cache=True)
@@ -110,32 +123,33 @@ def add_generalized_damping(d, w, cos_psi, C):
     blade and cos(Psi_i) (3,). Station velocities: v_in = phi_in q_i,in' + cos(Psi_i) q_n,in',
     v_out = phi_out q_i,out' + q_n,out' (the virtual work of turbine/loads.py): C = -int B^T D B."""
     ni, no = 6, 11
+    nw = w.shape[1]
     for i in range(3):
-        s = np.zeros((4, 6))          # derivative x weight (MODAL_WEIGHTS)
+        s = np.zeros((4, nw))         # derivative x weight (MODAL_WEIGHTS)
         for k in range(d.shape[1]):
             for a in range(4):
-                for b in range(6):
+                for b in range(nw):
                     s[a, b] += d[i, k, a] * w[k, b]
         Nout, Nin, Tout, Tin = s[0], s[1], s[2], s[3]
         c = cos_psi[i]
         qi, qo = 2 * i, 8 + i
         # rows: Q_i,in = int pT phi_in; Q_i,out = int pN phi_out; Q_n,out = sum int pN; Q_n,in = sum c int pT
         C[qi, qi] -= Tin[0]
-        C[qi, ni] -= c * Tin[3]
+        C[qi, ni] -= c * Tin[4]
         C[qi, qo] -= Tout[1]
-        C[qi, no] -= Tout[3]
-        C[qo, qi] -= Nin[1]
-        C[qo, ni] -= c * Nin[4]
-        C[qo, qo] -= Nout[2]
-        C[qo, no] -= Nout[4]
-        C[no, qi] -= Nin[3]
-        C[no, ni] -= c * Nin[5]
-        C[no, qo] -= Nout[4]
-        C[no, no] -= Nout[5]
-        C[ni, qi] -= c * Tin[3]
-        C[ni, ni] -= c * c * Tin[5]
-        C[ni, qo] -= c * Tout[4]
-        C[ni, no] -= c * Tout[5]
+        C[qi, no] -= Tout[4]
+        C[qo, qi] -= Nin[2]
+        C[qo, ni] -= c * Nin[5]
+        C[qo, qo] -= Nout[3]
+        C[qo, no] -= Nout[5]
+        C[no, qi] -= Nin[6]
+        C[no, ni] -= c * Nin[8]
+        C[no, qo] -= Nout[7]
+        C[no, no] -= Nout[8]
+        C[ni, qi] -= c * Tin[6]
+        C[ni, ni] -= c * c * Tin[8]
+        C[ni, qo] -= c * Tout[7]
+        C[ni, no] -= c * Tout[8]
 
 
 def generalized_damping(table: SectionDerivativeTable, wind_m_s: np.ndarray, weights: np.ndarray,

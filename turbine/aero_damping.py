@@ -15,6 +15,9 @@ aerodynamic damping matrix of one blade in (q_in, q_out) is
     C_aero = - int [[dpT/dv_in phi_in^2,  dpT/dv_out phi_in phi_out],
                     [dpN/dv_in phi_out phi_in, dpN/dv_out phi_out^2]] dx,
 
+(discretized as the one-way loads: the velocity at each station, the load increment linear
+between the stations, integrated against the shape),
+
 positive where the load opposes the motion (Hansen, Aerodynamics of Wind Turbines, ch. 12).
 """
 from __future__ import annotations
@@ -73,14 +76,15 @@ def section_load_derivatives(aero: RotorAero, wind_m_s: float, rpm: float, pitch
 
 
 def modal_aero_damping(blade, deriv: SectionDerivatives) -> np.ndarray:
-    """C_aero (2, 2) [N s/m] of one blade in (q_in, q_out) for the blade modal properties' shapes."""
+    """C_aero (2, 2) [N s/m] of one blade in (q_in, q_out) for the blade modal properties' shapes:
+    the section velocity phi(x_s) q' at each station, the load increment linear between the
+    stations and integrated against the shape, as the one-way generalized loads."""
     pi, po = blade.phi_in, blade.phi_out
     x = deriv.span_m
-    w_ii = _weights(x, lambda s: pi(s) ** 2)
-    w_io = _weights(x, lambda s: pi(s) * po(s))
-    w_oo = _weights(x, lambda s: po(s) ** 2)
-    return -np.array([[deriv.dpT_dvin @ w_ii, deriv.dpT_dvout @ w_io],
-                      [deriv.dpN_dvin @ w_io, deriv.dpN_dvout @ w_oo]])
+    a_in, a_out = _weights(x, pi), _weights(x, po)
+    f_in, f_out = pi(x), po(x)
+    return -np.array([[deriv.dpT_dvin @ (a_in * f_in), deriv.dpT_dvout @ (a_in * f_out)],
+                      [deriv.dpN_dvin @ (a_out * f_in), deriv.dpN_dvout @ (a_out * f_out)]])
 
 
 def blade_mode_damping(blade, c_aero: np.ndarray | None, rpm: float) -> dict:

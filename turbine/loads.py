@@ -14,7 +14,7 @@ solved once per station on a table of wind speeds and interpolated for the whole
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -28,7 +28,7 @@ from .constants import (GRAVITY_M_S2, NREL_CUT_IN_WIND_M_S, NREL_CUT_OUT_WIND_M_
 from .errors import ModelInputError, check_range
 from .turbulence import WindField, rotational_sample, synthesize_field
 
-__all__ = ["LoadSet", "steady_pitch_deg", "make_loads", "gravity_generalized", "aero_for"]
+__all__ = ["LoadSet", "steady_pitch_deg", "make_loads", "generalized_loads", "with_pulse", "gravity_generalized", "aero_for"]
 
 
 def steady_pitch_deg(wind_m_s: float) -> float:
@@ -73,6 +73,39 @@ def _bem_table(aero, u_lo, u_hi, omega, pitch_rad, du=0.02):
     ug = np.arange(max(0.05, u_lo - 2 * du), u_hi + 2 * du, du)
     res = solve_bem(aero, np.repeat(ug[:, None], aero.span_m.size, axis=1), omega, pitch_rad)
     return ug, res.pN, res.pT
+
+
+def generalized_loads(turbine, span_m: np.ndarray, pN: np.ndarray, pT: np.ndarray, t: np.ndarray,
+                      omega_rad_s: float, azimuth0_rad: float = 0.0) -> dict:
+    """The generalized forces [N] of distributed loads pN, pT (n_t, 3, n_s) [N/m] (Eq. 37-43)."""
+    b = turbine.blade
+    w_in = _span_weights(span_m, b.phi_in)
+    w_out = _span_weights(span_m, b.phi_out)
+    w_1 = _span_weights(span_m, np.ones_like)
+    psi = omega_rad_s * t[:, None] + azimuth0_rad + 2 * np.pi * np.arange(3)[None, :] / 3
+    gen = {}
+    for i in range(3):
+        gen[f"q{i + 1}_in"] = pT[:, i] @ w_in
+        gen[f"q{i + 1}_out"] = pN[:, i] @ w_out
+    gen["qn_out"] = (pN @ w_1).sum(axis=1)
+    gen["qn_in"] = ((pT @ w_1) * np.cos(psi)).sum(axis=1)
+    return gen
+
+
+def with_pulse(turbine, loads: LoadSet, direction: str, p_n_m: float, duration_s: float,
+               pattern=(1.0, 1.0, 1.0), azimuth0_rad: float = 0.0) -> LoadSet:
+    """The loads plus a uniform pulse p_n_m [N/m] (x pattern[i] on blade i) along the span for
+    0 < t <= duration_s, in-plane (direction 'in', on pT) or out-of-plane ('out', on pN): a free
+    decay that reaches both models through the same loads."""
+    if direction not in ("in", "out"):
+        raise ModelInputError(f"pulse direction = {direction!r} is not one of in, out")
+    on = ((loads.t > 0) & (loads.t <= duration_s + 1e-12)).astype(float)[:, None, None]
+    add = on * p_n_m * np.asarray(pattern, dtype=float)[None, :, None] * np.ones(loads.span_m.size)
+    pN = loads.pN + (add if direction == "out" else 0.0)
+    pT = loads.pT + (add if direction == "in" else 0.0)
+    gen = generalized_loads(turbine, loads.span_m, pN, pT, loads.t, loads.rpm * RPM_TO_RAD_S, azimuth0_rad)
+    return replace(loads, pN=pN, pT=pT, generalized=gen, meta=dict(loads.meta, pulse=dict(
+        direction=direction, p_n_m=p_n_m, duration_s=duration_s, pattern=list(pattern))))
 
 
 def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float = 600.0,
@@ -121,17 +154,7 @@ def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float
         pN[..., k] = np.interp(wind[..., k], ug, pn_tab[:, k])
         pT[..., k] = np.interp(wind[..., k], ug, pt_tab[:, k])
     x = aero.span_m
-    b = turbine.blade
-    w_in = _span_weights(x, b.phi_in)
-    w_out = _span_weights(x, b.phi_out)
-    w_1 = _span_weights(x, np.ones_like)
-    psi = omega * t[:, None] + azimuth0_rad + 2 * np.pi * np.arange(3)[None, :] / 3
-    gen = {}
-    for i in range(3):
-        gen[f"q{i + 1}_in"] = pT[:, i] @ w_in
-        gen[f"q{i + 1}_out"] = pN[:, i] @ w_out
-    gen["qn_out"] = (pN @ w_1).sum(axis=1)
-    gen["qn_in"] = ((pT @ w_1) * np.cos(psi)).sum(axis=1)
+    gen = generalized_loads(turbine, x, pN, pT, t, omega, azimuth0_rad)
     hub = field_.hub_series()
     hub_t = np.interp(t, field_.t_s, hub)
     meta = dict(wind_m_s=wind_m_s, ti=ti, seed=seed, field=field_.source, n_grid=n_grid,

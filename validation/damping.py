@@ -1,0 +1,85 @@
+"""Modal damping under two-way aerodynamics: each model's free decay against the linearized
+prediction (issue 12's independent check).
+
+State: uniform steady wind (no turbulence, no shear), no gravity, the blades' collective modes
+(a pulse the same on every blade, so the in-plane mode does not move the nacelle side to side).
+Prediction: structural damping (Eq. 18-19) plus the BEM loads linearized in the section velocity
+(turbine/aero_coupling.py) projected on the blade mode shapes, in multi-blade coordinates of
+the reduced model's linearization (reduced_model.modal.damped_multiblade_modes; exact for this
+time-invariant state). Identification: the pulsed run minus the same run unpulsed (the free
+response), the matrix pencil (validation/identification.py), the pole nearest the predicted one.
+The pulse goes through the common loads, so both models are run the same way.
+"""
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from turbine.case import Case
+from turbine.devices import make_devices
+from turbine.loads import make_loads, steady_pitch_deg, with_pulse
+
+from .identification import damped_mode_near
+from .runs import run_model
+
+__all__ = ["MODES", "steady_case", "predicted_damping", "decay_damping", "DECAY_S", "PULSE"]
+
+MODES = {"edge": ("in", "collective"), "flap": ("out", "collective")}
+"""Reported mode -> (blade direction, multi-blade mode)."""
+
+DECAY_S = 12.0
+"""Free decay length [s]: 13 edgewise periods, the flap mode (zeta ~ 0.5) gone in 1 s."""
+
+PULSE = dict(p_n_m=300.0, duration_s=0.1)
+"""Uniform pulse along the span [N/m] over duration_s [s]: tip responses of a few cm."""
+
+
+def steady_case(turbine, wind_m_s: float, rpm: float, aero: str = "two-way", pitch_deg: float | None = None,
+                duration_s: float = DECAY_S) -> Case:
+    pitch = steady_pitch_deg(wind_m_s) if pitch_deg is None else pitch_deg
+    loads = make_loads(turbine, wind_m_s, 0.0, 1, duration_s=duration_s, rpm=rpm, pitch_deg=pitch,
+                       shear_exponent=0.0)
+    return Case(turbine, make_devices("none", turbine), rpm=rpm, duration_s=duration_s,
+                loads=loads.as_case_loads(), gravity=False, aero=aero,
+                meta=dict(wind_m_s=wind_m_s, pitch_deg=pitch, loads_set=loads))
+
+
+def predicted_damping(case: Case) -> dict:
+    """{'edge'|'flap': {'frequency_hz' (damped, rotating frame), 'damping_ratio', 'structural_damping_ratio'}}."""
+    from reduced_model.modal import damped_multiblade_modes
+    from reduced_model.model import system_for
+    from reduced_model.stability import two_way_damping
+    s = system_for(case)
+    with_aero = damped_multiblade_modes(s, two_way_damping(case, s) if case.aero == "two-way" else None)
+    structural = damped_multiblade_modes(s)
+    out = {}
+    for name, (d, m) in MODES.items():
+        out[name] = {"frequency_hz": float(with_aero[d][m]["rotating_hz"]),
+                     "damping_ratio": float(with_aero[d][m]["damping_ratio"]),
+                     "structural_damping_ratio": float(structural[d][m]["damping_ratio"])}
+    return out
+
+
+def decay_damping(model: str, case: Case, predicted: dict | None = None, multibody_options=None) -> dict:
+    """{'edge'|'flap': {'frequency_hz', 'damping_ratio'}} of the model's free decay about the
+    case's steady state."""
+    predicted = predicted or predicted_damping(case)
+    loads = case.meta["loads_set"]
+    meta = {k: v for k, v in case.meta.items() if k != "loads_set"}
+    base = replace(case, meta=meta)
+    r0 = run_model(model, base, multibody_options)
+    if r0.failed:
+        raise RuntimeError(f"{model}: steady run failed: {r0.message}")
+    out = {}
+    for name, (d, _) in MODES.items():
+        pl = with_pulse(case.turbine, loads, d, PULSE["p_n_m"], PULSE["duration_s"], azimuth0_rad=case.azimuth0_rad)
+        r1 = run_model(model, replace(base, loads=pl.as_case_loads()), multibody_options)
+        if r1.failed:
+            raise RuntimeError(f"{model}: free decay failed: {r1.message}")
+        x = np.mean([r1.dof(f"q{i}_{d}") - r0.dof(f"q{i}_{d}") for i in (1, 2, 3)], axis=0)
+        keep = r0.t > 2 * PULSE["duration_s"]
+        f_d, z = predicted[name]["frequency_hz"], predicted[name]["damping_ratio"]
+        p = damped_mode_near(x[keep], case.dt_s, f_d / np.sqrt(max(1e-12, 1 - z**2)))
+        out[name] = {"frequency_hz": p.frequency_hz, "damping_ratio": p.damping_ratio}
+    return out
