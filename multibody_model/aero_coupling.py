@@ -30,48 +30,45 @@ class NodalAeroDamping:
     def __init__(self, table, x_nodes: np.ndarray, r_nodes: np.ndarray, weights: np.ndarray,
                  load_coord: np.ndarray, n_load: int):
         self.table = table
-        self.W = weights                                       # (nn, ns)
-        self.N = interpolation_matrix(x_nodes, table.span_m)   # (ns, nn)
-        self.r = r_nodes
+        W = weights                                            # (nn, ns)
+        N = interpolation_matrix(x_nodes, table.span_m)        # (ns, nn)
         self.n_load = n_load
-        pat = (np.abs(self.W) > 0).astype(float) @ (np.abs(self.N) > 0).astype(float) > 0
-        self.k_idx, self.j_idx = np.nonzero(pat)
+        pat = (np.abs(W) > 0).astype(float) @ (np.abs(N) > 0).astype(float) > 0
+        k_idx, j_idx = np.nonzero(pat)
+        # A_ab[k, j] = sum_s P[p, s] d_ab[s] on the pattern p = (k, j)
+        self.P = W[k_idx, :] * N[:, j_idx].T                   # (npat, ns)
+        self.W = W
+        self.r_st = N @ r_nodes                                # station radius [m]
         lc = load_coord                                        # (3, nn, 3)
-        rows = lc[:, self.k_idx, :][:, :, :, None]             # (3, npat, 3, 1)
-        cols = lc[:, self.j_idx, :][:, :, None, :]             # (3, npat, 1, 3)
-        self.rows = np.broadcast_to(rows, (3, self.k_idx.size, 3, 3)).ravel().astype(float)
-        self.cols = np.broadcast_to(cols, (3, self.k_idx.size, 3, 3)).ravel().astype(float)
+        rows = np.broadcast_to(lc[:, k_idx, :][:, :, :, None], (3, k_idx.size, 3, 3))
+        cols = np.broadcast_to(lc[:, j_idx, :][:, :, None, :], (3, k_idx.size, 3, 3))
+        self.trip = np.zeros((rows.size, 3))
+        self.trip[:, 0] = rows.ravel()
+        self.trip[:, 1] = cols.ravel()
+        self.vals = np.zeros((3, k_idx.size, 3, 3))
         self.lc = lc
         self.matrix = exu.MatrixContainer()
-
-    def empty(self) -> exu.MatrixContainer:
-        m = exu.MatrixContainer()
-        m.Initialize(self.n_load, self.n_load, False)
-        return m
 
     def update(self, wind: np.ndarray, psi: float, omega: float, force: np.ndarray) -> exu.MatrixContainer:
         """wind (3, ns) [m/s] at the stations, blade 1's azimuth psi [rad], rotor speed omega
         [rad/s]; adds the rigid-rotation force to force (the carrier's vector) and returns the
         damping matrix."""
         d = self.table.at(wind)                                 # (3, ns, 4): Nout, Nin, Tout, Tin
-        A = np.matmul(self.W[None, None] * d.transpose(0, 2, 1)[:, :, None, :], self.N)   # (3, 4, nn, nn)
-        vals = np.empty((3, self.k_idx.size, 3, 3))
-        for i in range(3):
-            ps = psi + 2 * np.pi * i / 3
-            c, s = np.cos(ps), np.sin(ps)
-            Ak = A[i][:, self.k_idx, self.j_idx]                # (4, npat)
-            Nout, Nin, Tout, Tin = Ak
-            out_row = np.stack([Nout, c * Nin, -s * Nin], axis=-1)     # force along X per velocity (x, y, z)
-            in_row = np.stack([Tout, c * Tin, -s * Tin], axis=-1)      # force along e_in per velocity
-            vals[i, :, 0, :] = -out_row
-            vals[i, :, 1, :] = -c * in_row
-            vals[i, :, 2, :] = s * in_row
-            vr = omega * self.r
-            fN, fT = -A[i, 1] @ vr, -A[i, 3] @ vr
-            lc = self.lc[i]
-            force[lc[:, 0]] += fN
-            force[lc[:, 1]] += c * fT
-            force[lc[:, 2]] -= s * fT
-        trip = np.column_stack((self.rows, self.cols, vals.ravel()))
-        self.matrix.SetWithSparseMatrixCSR(self.n_load, self.n_load, trip, useDenseMatrix=False)
+        ns = d.shape[1]
+        Nout, Nin, Tout, Tin = (self.P @ d.transpose(1, 0, 2).reshape(ns, 12)).reshape(-1, 3, 4).transpose(2, 1, 0)
+        ps = psi + 2 * np.pi * np.arange(3) / 3
+        c, s = np.cos(ps)[:, None], np.sin(ps)[:, None]
+        v = self.vals
+        v[:, :, 0, 0], v[:, :, 0, 1], v[:, :, 0, 2] = -Nout, -c * Nin, s * Nin
+        v[:, :, 1, 0], v[:, :, 1, 1], v[:, :, 1, 2] = -c * Tout, -c * c * Tin, c * s * Tin
+        v[:, :, 2, 0], v[:, :, 2, 1], v[:, :, 2, 2] = s * Tout, s * c * Tin, -s * s * Tin
+        # the rigid rotation's in-plane velocity omega r is not a section velocity
+        fN = -omega * (d[:, :, 1] * self.r_st) @ self.W.T       # (3, nn)
+        fT = -omega * (d[:, :, 3] * self.r_st) @ self.W.T
+        lc = self.lc
+        force[lc[:, :, 0]] += fN
+        force[lc[:, :, 1]] += c * fT
+        force[lc[:, :, 2]] -= s * fT
+        self.trip[:, 2] = v.ravel()
+        self.matrix.SetWithSparseMatrixCSR(self.n_load, self.n_load, self.trip, useDenseMatrix=False)
         return self.matrix
