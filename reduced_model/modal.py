@@ -152,8 +152,8 @@ MBC_MODES = ("collective", "backward_whirl", "forward_whirl")
 
 def _mbc_candidates(s: ReducedSystem, A: np.ndarray) -> dict:
     """Blade modes of an MBC state matrix A by kind: {'in'|'out': {mode: [(fixed_hz, rotating_hz,
-    damping_ratio, share), ...]}} (see multiblade_frequencies); share: the mode's displacement
-    share in that kind's coordinates."""
+    damping_ratio, share, vector), ...]}} (see multiblade_frequencies); share: the mode's displacement
+    share in that kind's coordinates; vector: its displacement part in multi-blade coordinates."""
     lam, vec = np.linalg.eig(A)
     n = s.n
     names = s.dof_names
@@ -170,16 +170,16 @@ def _mbc_candidates(s: ReducedSystem, A: np.ndarray) -> dict:
         for d, (i0, ic, is_) in trios.items():
             col, cyc = e[i0] / tot, (e[ic] + e[is_]) / tot
             if col > 0.5:
-                cands[d]["collective"].append((f, f, z, col))
+                cands[d]["collective"].append((f, f, z, col, v))
             elif cyc > 0.5:
                 if np.imag(np.conj(v[ic]) * v[is_]) < 0:      # (zc, zs) turns with the rotor
-                    cands[d]["forward_whirl"].append((f, f - f1p, z, cyc))
+                    cands[d]["forward_whirl"].append((f, f - f1p, z, cyc, v))
                 else:
-                    cands[d]["backward_whirl"].append((f, f + f1p, z, cyc))
+                    cands[d]["backward_whirl"].append((f, f + f1p, z, cyc, v))
     if s.omega == 0:       # parked: the cyclic pair is degenerate, no whirl direction
         for d in cands:
             cyc = cands[d]["backward_whirl"] + cands[d]["forward_whirl"]
-            cands[d]["backward_whirl"] = cands[d]["forward_whirl"] = [(f, f, z, e) for f, _, z, e in cyc]
+            cands[d]["backward_whirl"] = cands[d]["forward_whirl"] = [(f, f, z, e, v) for f, _, z, e, v in cyc]
     return cands
 
 
@@ -189,7 +189,7 @@ def damped_multiblade_modes(system: ReducedSystem, damping_of_t=None, n_azimuth:
     damping_of_t(t) (an extra damping matrix on the active DOFs, e.g. stability.two_way_damping),
     averaged over n_azimuth azimuths (exact for an isotropic rotor without gravity). Of each kind
     the mode most in the blades' coordinates (the tower fore-aft mode also moves the collective
-    flap coordinate)."""
+    flap coordinate); collective_out_over_in: the mode's collective flap over edge amplitude."""
     from .stability import mbc_state_matrix
     s = system
     T = s.period_s if s.omega > 0 else 1.0
@@ -203,9 +203,14 @@ def damped_multiblade_modes(system: ReducedSystem, damping_of_t=None, n_azimuth:
         mats.append(mbc_state_matrix(s, t, A))
     cands = _mbc_candidates(s, np.mean(mats, axis=0))
     out = {}
+    names = s.dof_names
     for d, by in cands.items():
-        out[d] = {m: dict(zip(("fixed_hz", "rotating_hz", "damping_ratio", "share"), max(lst, key=lambda x: x[3])))
-                  for m, lst in by.items() if lst}
+        out[d] = {}
+        for m, lst in by.items():
+            if lst:
+                f, fr, z, share, v = max(lst, key=lambda x: x[3])
+                out[d][m] = {"fixed_hz": f, "rotating_hz": fr, "damping_ratio": z, "share": share,
+                             "collective_out_over_in": complex(v[names.index("q1_out")] / v[names.index("q1_in")])}
     return out
 
 
@@ -234,7 +239,7 @@ def multiblade_frequencies(system: ReducedSystem, n_azimuth: int = 24) -> dict:
         for m, lst in by.items():
             if not lst:
                 continue
-            f_fixed, f_rot, _, _ = min(lst, key=lambda x: x[1])      # the first blade mode of that kind
+            f_fixed, f_rot = min(lst, key=lambda x: x[1])[:2]      # the first blade mode of that kind
             f_exact = f_rot
             if base is not None:
                 c = base + np.round((f_rot - base) * T) / T

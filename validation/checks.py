@@ -48,6 +48,9 @@ TOLERANCES = {
                            "designed on", "the blade's chord (MODEL.md §5, Section 6.1)"),
     "tension_constancy": (0.10, "the reduced model assumes a constant tension: +-10 % of T_cab", "chosen (issue 6)"),
     "mean_in_plane": (0.05, "the two models' mean in-plane tip deflections", "issue 11"),
+    "damping_linearized": (0.10, "the collective edge / flap modes' free-decay damping ratio (12 m/s, two-way) within "
+                                 "10 % of structural + linearized BEM damping (the reduced model's damped eigenvalues)",
+                           "issue 12"),
     "mean_in_plane_sign": (0.0, "thrust and pT both push the tip toward the leading edge (turbine/frames.py), so the "
                                 "mean in-plane deflection is positive", "issue 11"),
 }
@@ -219,6 +222,72 @@ def _frequency_gap_finding(freqs: dict, rpm: float) -> dict:
                     f"{abs(1e3 * gap):.1f} mHz, {abs(100 * (fr / fm - 1)):.2f} % {side}); the gap is {effect}"}
 
 
+def _aero_neglect_findings(metrics: dict) -> list[dict]:
+    """What the one-way loads hide: each model's in-plane tip std and p2p, and each device's
+    reductions, one-way beside two-way; how much of each reduction survives."""
+    out = []
+    rows = {}
+    for label, m in metrics.items():
+        for model in ("reduced", "multibody"):
+            if model not in m or f"{model}_two_way" not in m:
+                continue
+            one, two = m[model]["in_plane"], m[f"{model}_two_way"]["in_plane"]
+            row = {"std_one_way_m": one["std"], "std_two_way_m": two["std"], "p2p_one_way_m": one["p2p"],
+                   "p2p_two_way_m": two["p2p"], "edge_band_std_one_way_m": one["band_std"]["edge"],
+                   "edge_band_std_two_way_m": two["band_std"]["edge"],
+                   "out_of_plane_std_one_way_m": m[model]["out_of_plane"]["std"],
+                   "out_of_plane_std_two_way_m": m[f"{model}_two_way"]["out_of_plane"]["std"]}
+            for stat in ("std", "p2p"):
+                r1 = m.get("reduction_percent", {}).get(stat, {}).get(model)
+                r2 = m.get("reduction_percent_two_way", {}).get(stat, {}).get(model)
+                row[f"{stat}_reduction_one_way_pct"] = r1
+                row[f"{stat}_reduction_two_way_pct"] = r2
+            rows.setdefault(label, {})[model] = row
+    if "none" in rows:
+        parts = []
+        for model, r in rows["none"].items():
+            parts.append(f"{model}: in-plane std {r['std_one_way_m']:.3f} -> {r['std_two_way_m']:.3f} m, edgewise band "
+                         f"{r['edge_band_std_one_way_m']:.3f} -> {r['edge_band_std_two_way_m']:.3f} m, out-of-plane "
+                         f"std {r['out_of_plane_std_one_way_m']:.3f} -> {r['out_of_plane_std_two_way_m']:.3f} m")
+        out.append({"name": "aero_neglect.uncontrolled", "value": rows["none"].get("multibody", {}).get("std_two_way_m"),
+                    "unit": "m", "detail": rows["none"],
+                    "text": "uncontrolled, one-way -> two-way aerodynamics: " + "; ".join(parts)})
+    dev = []
+    for label, by in rows.items():
+        if label == "none":
+            continue
+        for model, r in by.items():
+            if r["p2p_reduction_one_way_pct"] is None or r["p2p_reduction_two_way_pct"] is None:
+                continue
+            dev.append(f"{label} {model} p2p {r['p2p_reduction_one_way_pct']:+.1f} -> {r['p2p_reduction_two_way_pct']:+.1f} %, "
+                       f"std {r['std_reduction_one_way_pct']:+.1f} -> {r['std_reduction_two_way_pct']:+.1f} %")
+    if dev:
+        out.append({"name": "aero_neglect.reductions", "value": None, "unit": "%", "detail": rows,
+                    "text": "in-plane tip reductions against the uncontrolled run of the same model and aerodynamics, "
+                            "one-way -> two-way: " + "; ".join(dev)})
+    return out
+
+
+def _damping_finding(damping: dict, plan) -> dict:
+    p = damping["predicted"]
+    txt = []
+    for mode in ("edge", "flap"):
+        txt.append(f"{mode}: predicted {100 * p[mode]['damping_ratio']:.2f} % (structural "
+                   f"{100 * p[mode]['structural_damping_ratio']:.2f} %), reduced decay "
+                   f"{100 * damping['reduced'][mode]['damping_ratio']:.2f} %, multibody decay "
+                   f"{100 * damping['multibody'][mode]['damping_ratio']:.2f} %")
+    fc = {m: (damping[m]["edge"].get("flap_content"), damping[m]["edge"].get("flap_phase_deg"))
+          for m in ("reduced", "multibody")}
+    return {"name": "damping.two_way", "value": damping["multibody"]["edge"]["damping_ratio"], "unit": "-",
+            "detail": damping,
+            "text": f"collective modes at {plan.wind_m_s:g} m/s, {plan.rpm:g} rpm, two-way: " + "; ".join(txt)
+                    + f". The edgewise mode's out-of-plane content (collective flap over edge amplitude, phase): "
+                      f"reduced {fc['reduced'][0]:+.3f} at {fc['reduced'][1]:.0f} deg, multibody "
+                      f"{fc['multibody'][0]:+.3f} at {fc['multibody'][1]:.0f} deg; the edgewise aerodynamic damping "
+                      f"comes from that flap motion (turbine/aero_damping.py), so where the beam's edgewise mode moves "
+                      f"out of plane differently from one assumed shape per direction, its damping differs"}
+
+
 # --- the run --------------------------------------------------------------------------------
 @dataclass
 class ValidationPlan:
@@ -231,6 +300,7 @@ class ValidationPlan:
     wind_m_s: float = 12.0
     ti: float = 0.10
     rpm: float = 12.1
+    two_way: bool = True            # every case also with two-way aerodynamics, and the damping decays
 
     @classmethod
     def quick(cls):
@@ -286,11 +356,20 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
              for label in plan.cases}
     serial = workers <= 1
     mbo_run = replace(mbo, progress=verbose and serial)
+    if plan.two_way:
+        from validation.damping import decay_damping, predicted_damping, steady_case
+        damp_case = steady_case(turbine, plan.wind_m_s, plan.rpm, "two-way")
+        damp_pred = predicted_damping(damp_case)
     jobs = {}
     for label in plan.cases:       # longest first
         jobs[("run", label)] = (mb_sim, (built[label][0], mbo_run), {})
         if label == plan.constant_tension_case:
             jobs[("run_constant_tension", label)] = (mb_sim, (built[label][0], replace(mbo_run, cable="constant_tension")), {})
+    if plan.two_way:
+        # the same case, loads and controller with the blades' velocities in the inflow
+        for label in plan.cases:
+            jobs[("run_two_way", label)] = (mb_sim, (replace(built[label][0], aero="two-way"), mbo_run), {})
+        jobs[("decay", "multibody")] = (decay_damping, ("multibody", damp_case, damp_pred, mbo), {})
     for rpm in dict.fromkeys((plan.rpm, *plan.multibody_campbell_rpm, 0.0)):
         jobs[("frequencies", rpm)] = (mb_freq, (turbine, rpm, mbo), {})
     _log(f"{len(jobs)} multibody runs ({plan.duration_s:g} s cases, free decays, eigenvalues) on "
@@ -380,6 +459,14 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
             runs[label]["reduced" if cab == "consistent" else "reduced_paper_cable"] = rr_
         if label == plan.constant_tension_case:
             runs[label]["multibody_constant_tension"] = mb_out[("run_constant_tension", label)]
+        if plan.two_way:
+            mb2 = mb_out[("run_two_way", label)]
+            runs[label]["multibody_two_way"] = mb2
+            if mb2.failed:
+                checks.append(Check(f"run.{label}.multibody_two_way_completes", 0.0, 1.0, 1.0, False, "min", "",
+                                    "a run must complete", mb2.message))
+            else:
+                runs[label]["reduced_two_way"] = red_sim(replace(case, aero="two-way"), q0=mb2.q[:, 0], v0=mb2.qd[:, 0])
         metrics[label] = {m: response_metrics(r, plan.rpm) for m, r in runs[label].items() if not r.failed}
         metrics[label]["_controller"] = info.get("design", "")
         red, m_ = runs[label]["reduced"], mb
@@ -415,6 +502,18 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                            "mode_peak_hz", "Hz"))
         metrics[label]["correlation"] = {"in_plane": _corr(red.dof("q1_in"), m_.dof("q1_in")),
                                          "out_of_plane": _corr(red.dof("q1_out"), m_.dof("q1_out"))}
+        if "reduced_two_way" in runs[label] and not runs[label]["reduced_two_way"].failed:
+            r2, m2 = runs[label]["reduced_two_way"], runs[label]["multibody_two_way"]
+            R2, M2 = metrics[label]["reduced_two_way"], metrics[label]["multibody_two_way"]
+            p2 = f"response.two_way.{label}"
+            checks.append(_rel(f"{p2}.in_plane_std", R2["in_plane"]["std"], M2["in_plane"]["std"], "std_in_plane", "m",
+                               "two-way aerodynamics; reduced (value) vs multibody (reference), blade 1"))
+            checks.append(_min(f"{p2}.in_plane_correlation", _corr(r2.dof("q1_in"), m2.dof("q1_in")), "correlation", "-",
+                               "two-way aerodynamics; blade 1 in-plane tip, reduced vs multibody", ref=1.0))
+            checks.append(_rel(f"{p2}.out_of_plane_std", R2["out_of_plane"]["std"], M2["out_of_plane"]["std"],
+                               "std_out_of_plane", "m", "two-way aerodynamics"))
+            metrics[label]["correlation_two_way"] = {"in_plane": _corr(r2.dof("q1_in"), m2.dof("q1_in")),
+                                                     "out_of_plane": _corr(r2.dof("q1_out"), m2.dof("q1_out"))}
         if case.devices.has_dampers:
             for model, r in (("reduced", red), ("multibody", m_)):
                 lim = case.devices.blade[0].stroke_limit_m
@@ -489,6 +588,29 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                 if label.startswith("ccatmd") and "reduced_paper_cable" in metrics[label]:
                     rp = reduction_percent(metrics[label]["reduced_paper_cable"], metrics["none"]["reduced"], stat)
                     metrics[label]["reduction_percent"][stat]["reduced_paper_cable"] = rp
+                if all(f"{m}_two_way" in metrics[label] and f"{m}_two_way" in metrics["none"] for m in ("reduced", "multibody")):
+                    r2 = {m: reduction_percent(metrics[label][f"{m}_two_way"], metrics["none"][f"{m}_two_way"], stat)
+                          for m in ("reduced", "multibody")}
+                    metrics[label].setdefault("reduction_percent_two_way", {})[stat] = r2
+                    checks.append(_rel_floor(f"control.two_way.{label}.in_plane_{stat}_reduction", r2["reduced"],
+                                             r2["multibody"], "reduction_relative", 2.0, "%",
+                                             "two-way aerodynamics; reduced (value) vs multibody (reference)"))
+        if plan.two_way:
+            findings.extend(_aero_neglect_findings(metrics))
+
+    # ---- damping under two-way aerodynamics: free decays against the linearized prediction ------
+    damping = None
+    if plan.two_way:
+        from validation.damping import decay_damping
+        damping = {"predicted": damp_pred, "reduced": decay_damping("reduced", damp_case, damp_pred),
+                   "multibody": mb_out[("decay", "multibody")]}
+        for model in ("reduced", "multibody"):
+            for mode in ("edge", "flap"):
+                checks.append(_rel(f"damping.two_way.{model}.{mode}", damping[model][mode]["damping_ratio"],
+                                   damp_pred[mode]["damping_ratio"], "damping_linearized", "-",
+                                   f"collective {mode} mode, {plan.wind_m_s:g} m/s, {plan.rpm:g} rpm, pitch "
+                                   f"{damp_case.meta['pitch_deg']:g} deg, no gravity; free decay (value) vs prediction"))
+        findings.append(_damping_finding(damping, plan))
 
     # ---- detuning: the reduced model's TMD reduction against its tuning frequency ---------------
     detuning = detuning_table(turbine, plan, loads)
@@ -536,5 +658,6 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                                                               "this statistic (the full plan judges it)")
     passed = all(c.passed or c.indicative for c in checks)
     return dict(checks=checks, findings=findings, calibrations=calibrations, detuning=detuning, frequencies=freqs, campbell=campbell, metrics=metrics,
+                damping=damping,
                 runs=runs, loads=loads, passed=passed, wall_s=time.perf_counter() - t_start,
                 plan=asdict(plan), n_elements=mbo.n_elements, workers=max(workers, 1))

@@ -72,6 +72,8 @@ def _cmd_frequencies(args) -> tuple[int, dict]:
     from turbine.devices import make_devices
     rpm = _rpm(args)
     models = ["reduced", "multibody"] if args.model == "all" else [args.model]
+    if args.aero == "two-way" and args.wind is None:
+        raise ModelInputError("--aero two-way needs --wind (the steady wind of the aerodynamic damping) [m/s]")
     tb = _turbine(args)
     out = {"rpm": rpm, "models": {}, "references": {
         "blade_in_plane_hz": {"value": PAPER_BLADE_IN_PLANE_HZ, "source": "paper Table 1"},
@@ -100,7 +102,33 @@ def _cmd_frequencies(args) -> tuple[int, dict]:
             k: 100.0 * (res["parked"][k] / out["references"][k]["value"] - 1.0)
             for k in out["references"]}
         out["models"][name] = entry
+    if args.wind is not None:
+        _frequencies_damping(args, tb, rpm, models, out)
     return EXIT_OK, out
+
+
+def _frequencies_damping(args, tb, rpm, models, out):
+    """Damping ratios of the collective edge and flap modes in steady wind (validation/damping.py):
+    the reduced model's from the damped eigenvalues of its linearization, the multibody's from
+    free decays; with --aero two-way the aerodynamic damping is in both."""
+    from validation.damping import decay_damping, predicted_damping, steady_case
+    out["aero"] = args.aero
+    out["wind_m_s"] = args.wind
+    for label, r in (("parked", 0.0), ("rotating", rpm)):
+        case = steady_case(tb, args.wind, r, args.aero, pitch_deg=args.pitch)
+        pred = predicted_damping(case)
+        for name in models:
+            if name == "reduced":
+                d = {m: {"frequency_hz": v["frequency_hz"], "damping_ratio": v["damping_ratio"],
+                         "structural_damping_ratio": v["structural_damping_ratio"]} for m, v in pred.items()}
+                how = "damped eigenvalues of the linearization (multi-blade coordinates, collective modes)"
+            else:
+                d = decay_damping("multibody", case, pred, _mb_options(args))
+                for m in d:
+                    d[m]["predicted_damping_ratio"] = pred[m]["damping_ratio"]
+                how = "free decay (collective pulse, matrix pencil) against the reduced model's linearized prediction"
+            e = out["models"][name].setdefault("damping", {"method": how, "pitch_deg": case.meta["pitch_deg"]})
+            e[label] = {"rpm": r, **d}
 
 
 def _print_frequencies(out):
@@ -108,6 +136,11 @@ def _print_frequencies(out):
         print(f"{name} model (first modes, Hz; parked / {out['rpm']:g} rpm / reference)")
         for k, ref in out["references"].items():
             print(f"  {k:24s} {e['parked'][k]:8.4f} {e['rotating'][k]:8.4f} {ref['value']:8.4f}  ({ref['source']})")
+        if "damping" in e:
+            print(f"  damping ratios at {out['wind_m_s']:g} m/s, {out['aero']} (collective modes; parked / rotating):")
+            for m in ("edge", "flap"):
+                print(f"    {m:5s} {100 * e['damping']['parked'][m]['damping_ratio']:7.3f} % "
+                      f"{100 * e['damping']['rotating'][m]['damping_ratio']:7.3f} %")
 
 
 # --- matrices -------------------------------------------------------------------------------
@@ -225,7 +258,8 @@ def _run_options(args):
         tmd_frequency_rad_s=tmd_w, mass_ratio=args.mass_ratio, location_fraction=args.location,
         stroke_limit_m=args.stroke_limit, force_limit_n=args.force_limit,
         allow_beyond_cut_out=getattr(args, "allow_beyond_cut_out", False),
-        bts=getattr(args, "bts", None), allow_unstable=getattr(args, "allow_unstable", False)).validate()
+        bts=getattr(args, "bts", None), allow_unstable=getattr(args, "allow_unstable", False),
+        aero=getattr(args, "aero", "one-way")).validate()
 
 
 def _cmd_simulate(args) -> tuple[int, dict]:
@@ -240,6 +274,7 @@ def _cmd_simulate(args) -> tuple[int, dict]:
     res = run_model(args.model, case, mb)
     out = {"model": args.model, "device": o.device, "cable": o.cable, "tension_N": o.tension_n,
            "wind_m_s": o.wind_m_s, "ti": o.ti, "seed": o.seed, "rpm": o.rpm, "pitch_deg": loads.pitch_deg,
+           "aero": o.aero,
            **res.stats(), "loads_wall_s": info.get("loads_wall_s", 0.0),
            "controller": info.get("design", ""), "stroke_limit_m": o.stroke_limit_m,
            "stroke_exceeded": bool(res.meta.get("stroke_exceeded", False)),
@@ -293,8 +328,13 @@ def _cmd_stability(args) -> tuple[int, dict]:
     if o.device in ("atmd", "ccatmd"):
         fb, _ = design_lqr(case, o.design, reference="zero")
         case = _replace(case, controller=fb)
+    if o.aero == "two-way":
+        from validation.damping import steady_case
+        case = _replace(case, loads=steady_case(tb, o.wind_m_s, o.rpm, pitch_deg=getattr(args, "pitch", None),
+                                                duration_s=1.0).loads, aero="two-way")
     r = floquet_stability(case, include_cable=True)
-    out = {"device": o.device, "rpm": o.rpm, "cable": o.cable if o.device == "ccatmd" else None,
+    out = {"device": o.device, "rpm": o.rpm, "cable": o.cable if o.device == "ccatmd" else None, "aero": o.aero,
+           "wind_m_s": o.wind_m_s if o.aero == "two-way" else None,
            "stable": r["stable"], "max_floquet_multiplier": r["max_floquet_multiplier"],
            "max_floquet_exponent_real_1_s": r["max_floquet_exponent_real_1_s"],
            "n_states": r["n_states"], "period_s": r["period_s"],
@@ -560,6 +600,12 @@ def _build_parser() -> argparse.ArgumentParser:
     f = sub.add_parser("frequencies", help="first blade and tower frequencies of each model")
     _common(f)
     f.add_argument("--model", default="reduced", choices=("reduced", "multibody", "all"))
+    f.add_argument("--wind", type=float, default=None,
+                   help="steady wind [m/s]: with --aero two-way, damping ratios with the aerodynamic damping")
+    f.add_argument("--pitch", type=float, default=None, help="pitch [deg] (default: the NREL schedule at --wind)")
+    f.add_argument("--aero", default="one-way", choices=("one-way", "two-way"),
+                   help="one-way: the paper's precomputed loads; two-way: the blades' own velocities enter "
+                        "the BEM inflow (frozen induction, first order; turbine/aero_coupling.py)")
     _mb_args(f)
     COMMANDS["frequencies"] = (_cmd_frequencies, _print_frequencies)
     m = sub.add_parser("matrices", help="the reduced model's M, C, K at a time")
@@ -602,10 +648,17 @@ def _build_parser() -> argparse.ArgumentParser:
     si.add_argument("--allow-beyond-cut-out", action="store_true")
     si.add_argument("--allow-unstable", action="store_true", help="run a passive case the Floquet analysis calls unstable")
     si.add_argument("--rrd", default=None, metavar="FILE.rrd", help="record the run to a Rerun file")
+    si.add_argument("--aero", default="one-way", choices=("one-way", "two-way"),
+                   help="one-way: the paper's precomputed loads; two-way: the blades' own velocities enter "
+                        "the BEM inflow (frozen induction, first order; turbine/aero_coupling.py)")
     COMMANDS["simulate"] = (_cmd_simulate, _print_simulate)
     st = sub.add_parser("stability", help="Floquet analysis of the periodic system")
     _common(st)
     _device_args(st, stability=True)
+    st.add_argument("--wind", type=float, default=12.0, help="steady wind [m/s] of the two-way aerodynamic damping")
+    st.add_argument("--aero", default="one-way", choices=("one-way", "two-way"),
+                   help="one-way: the paper's precomputed loads; two-way: the blades' own velocities enter "
+                        "the BEM inflow (frozen induction, first order; turbine/aero_coupling.py)")
     COMMANDS["stability"] = (_cmd_stability, _print_stability)
     va = sub.add_parser("validate", help="cross-check the reduced model against the multibody model")
     _common(va, seed=True)

@@ -20,7 +20,7 @@ from turbine.case import Case
 from turbine.devices import make_devices
 from turbine.loads import make_loads, steady_pitch_deg, with_pulse
 
-from .identification import damped_mode_near
+from .identification import damped_mode_near, matrix_pencil, modal_amplitudes
 from .runs import run_model
 
 __all__ = ["MODES", "steady_case", "predicted_damping", "decay_damping", "DECAY_S", "PULSE"]
@@ -46,7 +46,8 @@ def steady_case(turbine, wind_m_s: float, rpm: float, aero: str = "two-way", pit
 
 
 def predicted_damping(case: Case) -> dict:
-    """{'edge'|'flap': {'frequency_hz' (damped, rotating frame), 'damping_ratio', 'structural_damping_ratio'}}."""
+    """{'edge'|'flap': {'frequency_hz' (damped, rotating frame), 'damping_ratio', 'structural_damping_ratio'}};
+    the edge mode also 'flap_content' (as the free decay's) and 'flap_phase_deg'."""
     from reduced_model.modal import damped_multiblade_modes
     from reduced_model.model import system_for
     from reduced_model.stability import two_way_damping
@@ -58,6 +59,9 @@ def predicted_damping(case: Case) -> dict:
         out[name] = {"frequency_hz": float(with_aero[d][m]["rotating_hz"]),
                      "damping_ratio": float(with_aero[d][m]["damping_ratio"]),
                      "structural_damping_ratio": float(structural[d][m]["damping_ratio"])}
+    r = with_aero["in"]["collective"]["collective_out_over_in"]
+    out["edge"]["flap_content"] = float(abs(r) * np.sign(r.real))
+    out["edge"]["flap_phase_deg"] = float(np.degrees(np.angle(r)))
     return out
 
 
@@ -65,6 +69,10 @@ def decay_damping(model: str, case: Case, predicted: dict | None = None, multibo
     """{'edge'|'flap': {'frequency_hz', 'damping_ratio'}} of the model's free decay about the
     case's steady state."""
     predicted = predicted or predicted_damping(case)
+    if model == "multibody":
+        from multibody_model import MultibodyOptions
+        # at the case's own dt, as the multibody's free-decay frequencies (multibody_model/frequencies.py)
+        multibody_options = replace(multibody_options or MultibodyOptions(), step_multiple=1)
     loads = case.meta["loads_set"]
     meta = {k: v for k, v in case.meta.items() if k != "loads_set"}
     base = replace(case, meta=meta)
@@ -77,9 +85,19 @@ def decay_damping(model: str, case: Case, predicted: dict | None = None, multibo
         r1 = run_model(model, replace(base, loads=pl.as_case_loads()), multibody_options)
         if r1.failed:
             raise RuntimeError(f"{model}: free decay failed: {r1.message}")
-        x = np.mean([r1.dof(f"q{i}_{d}") - r0.dof(f"q{i}_{d}") for i in (1, 2, 3)], axis=0)
         keep = r0.t > 2 * PULSE["duration_s"]
+        col = {k: np.mean([r1.dof(f"q{i}_{k}") - r0.dof(f"q{i}_{k}") for i in (1, 2, 3)], axis=0)[keep]
+               for k in ("in", "out")}
         f_d, z = predicted[name]["frequency_hz"], predicted[name]["damping_ratio"]
-        p = damped_mode_near(x[keep], case.dt_s, f_d / np.sqrt(max(1e-12, 1 - z**2)))
+        p = damped_mode_near(col[d], case.dt_s, f_d / np.sqrt(max(1e-12, 1 - z**2)))
         out[name] = {"frequency_hz": p.frequency_hz, "damping_ratio": p.damping_ratio}
+        if name == "edge":
+            # the edge mode's out-of-plane content: its amplitude in the flap coordinate over that in
+            # the edge one, on the poles of both signals (signed by the phase as turbine/aero_damping.py)
+            others = [q for k in ("in", "out") for q in matrix_pencil(col[k], case.dt_s)
+                      if abs(q.frequency_hz - p.frequency_hz) > 0.05 * p.frequency_hz]
+            a = modal_amplitudes(np.array([col["in"], col["out"]]), case.dt_s, [p] + others)[:, 0]
+            ratio = a[1] / a[0]
+            out[name]["flap_content"] = float(abs(ratio) * np.sign(ratio.real))
+            out[name]["flap_phase_deg"] = float(np.degrees(np.angle(ratio)))
     return out

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Pole", "matrix_pencil", "damped_mode_near"]
+__all__ = ["Pole", "matrix_pencil", "damped_mode_near", "modal_amplitudes"]
 
 
 @dataclass(frozen=True)
@@ -24,6 +24,12 @@ class Pole:
     @property
     def natural_hz(self) -> float:
         return self.frequency_hz / math.sqrt(max(1e-300, 1.0 - self.damping_ratio**2))
+
+    @property
+    def s(self) -> complex:
+        """The pole s = -zeta omega_n + i omega_d [1/s]."""
+        wn = 2 * math.pi * self.natural_hz
+        return complex(-self.damping_ratio * wn, 2 * math.pi * self.frequency_hz)
 
 
 def matrix_pencil(x: np.ndarray, dt: float, order: int = 16, samples_per_s: float = 20.0) -> list[Pole]:
@@ -62,3 +68,15 @@ def damped_mode_near(x: np.ndarray, dt: float, natural_hz: float, rel_band: floa
     if not poles:
         raise ValueError(f"no damped mode within {100 * rel_band:.0f} % of {natural_hz:.3f} Hz in the free decay")
     return poles[0]
+
+
+def modal_amplitudes(signals: np.ndarray, dt: float, poles: list[Pole]) -> np.ndarray:
+    """Complex amplitudes (n_signal, n_pole) of the poles in each signal (rows of signals, sampled
+    every dt [s]): least squares on exp(s t) and its conjugate, x = sum 2 Re(a exp(s t))."""
+    x = np.atleast_2d(np.asarray(signals, dtype=float))
+    t = np.arange(x.shape[1]) * dt
+    s = np.array([p.s for p in poles])
+    E = np.exp(np.outer(t, s))
+    B = np.hstack([E, E.conj()])
+    a = np.linalg.lstsq(B, x.T.astype(complex), rcond=None)[0]
+    return a[: s.size].T

@@ -13,6 +13,11 @@ _BANDS = ("the in-plane tip response is 1P gravity (70-87 % of its variance) and
 _TENSION = ("the steel cable's tension follows the blade's flap and in-plane motion; the reduced model's constant "
             "tension does not matter for the response (finding cable.ccatmd200.elasticity)")
 
+_EDGE_DAMPING = ("two-way, the beam's collective edgewise mode gets 15 % less damping (1.22 %) than structural + "
+                 "linearized BEM damping on the reduced model's two shapes predicts (1.43 %), while its flap mode and the "
+                 "nodal in-plane damping alone match within 1 % (tests/test_aero_coupling.py): the edgewise aerodynamic "
+                 "damping comes from the flap motion in the edgewise mode, and the beam's differs (finding damping.two_way)")
+
 KNOWN_FAILURES = {
     "full": {
         "frequency.models_agree.rotating.blade_in_plane.collective": _RITZ + " (collective: 1.04 %)",
@@ -40,6 +45,7 @@ KNOWN_FAILURES = {
         "control.ccatmd100.in_plane_std_reduction": _BANDS,
         "control.ccatmd200.in_plane_p2p_reduction": _BANDS,
         "control.ccatmd200.in_plane_std_reduction": _BANDS,
+        "damping.two_way.multibody.edge": _EDGE_DAMPING,
     },
     "quick": {
         "frequency.models_agree.rotating.blade_in_plane.collective": _RITZ + " (collective: 1.04 %)",
@@ -47,5 +53,6 @@ KNOWN_FAILURES = {
         "frequency.stiffening_0_to_12.1rpm.blade_in_plane":
             "edgewise stiffening 0.88 vs 0.71 %: the assumed shape's centrifugal and rotational-softening integrals "
             "differ from the beam's",
+        "damping.two_way.multibody.edge": _EDGE_DAMPING,
     },
 }

@@ -72,6 +72,38 @@ def detuning_lines(d) -> list:
     return out + [""]
 
 
+def aero_lines(v: dict) -> list:
+    """One-way beside two-way aerodynamics: responses, reductions, and the damping decays."""
+    rows = next((f["detail"] for f in v["findings"] if f["name"] == "aero_neglect.reductions"), None)
+    none = next((f["detail"] for f in v["findings"] if f["name"] == "aero_neglect.uncontrolled"), None)
+    if rows is None and none is None:
+        return []
+    allrows = dict(rows or {})
+    if none:
+        allrows["none"] = none
+    out = ["", "## One-way vs two-way aerodynamics (blade 1 in-plane tip)", "",
+           "| case | model | std one-way (m) | std two-way (m) | p2p one-way (m) | p2p two-way (m) | std reduction "
+           "one-way | std reduction two-way | p2p reduction one-way | p2p reduction two-way |",
+           "|---|---|---|---|---|---|---|---|---|---|"]
+    pct = lambda x: "-" if x is None else f"{x:+.1f} %"
+    for label in ["none"] + [k for k in allrows if k != "none"]:
+        for model, r in allrows.get(label, {}).items():
+            out.append(f"| {label} | {model} | {r['std_one_way_m']:.3f} | {r['std_two_way_m']:.3f} | "
+                       f"{r['p2p_one_way_m']:.3f} | {r['p2p_two_way_m']:.3f} | {pct(r.get('std_reduction_one_way_pct'))} | "
+                       f"{pct(r.get('std_reduction_two_way_pct'))} | {pct(r.get('p2p_reduction_one_way_pct'))} | "
+                       f"{pct(r.get('p2p_reduction_two_way_pct'))} |")
+    d = v.get("damping")
+    if d:
+        out += ["", "### Damping ratios, two-way (collective modes, free decay vs linearized prediction)", "",
+                "| mode | structural | predicted (structural + linearized BEM) | reduced decay | multibody decay |",
+                "|---|---|---|---|---|"]
+        for mode in ("edge", "flap"):
+            p = d["predicted"][mode]
+            out.append(f"| {mode} | {100 * p['structural_damping_ratio']:.3f} % | {100 * p['damping_ratio']:.3f} % | "
+                       f"{100 * d['reduced'][mode]['damping_ratio']:.3f} % | {100 * d['multibody'][mode]['damping_ratio']:.3f} % |")
+    return out
+
+
 def calibration_table(cals) -> str:
     rows = ["| calibrated quantity | value | target | how |", "|---|---|---|---|"]
     for c in cals:
@@ -120,12 +152,13 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
             "corr. with multibody |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, m in v["metrics"].items():
         for model, s in m.items():
-            if model.startswith("_") or model in ("correlation", "reduction_percent"):
+            if model.startswith("_") or not isinstance(s, dict) or not isinstance(s.get("in_plane"), dict):
                 continue
             corr = ""
-            if model != "multibody" and label in v["runs"] and model in v["runs"][label]:
+            ref = "multibody_two_way" if model.endswith("_two_way") else "multibody"
+            if model != ref and label in v["runs"] and model in v["runs"][label] and ref in v["runs"][label]:
                 import numpy as np
-                a, b = v["runs"][label][model].dof("q1_in"), v["runs"][label]["multibody"].dof("q1_in")
+                a, b = v["runs"][label][model].dof("q1_in"), v["runs"][label][ref].dof("q1_in")
                 corr = f"{np.corrcoef(a, b)[0, 1]:.3f}"
             out.append(f"| {label} | {model} | {s['in_plane']['mean']:+.3f} | {s['in_plane']['std']:.3f} | "
                        f"{s['in_plane']['p2p']:.3f} | {s['in_plane']['peak']:.3f} | {s['out_of_plane']['mean']:+.3f} | "
@@ -137,6 +170,7 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
         for stat, r in m.get("reduction_percent", {}).items():
             out.append(f"| {label} | {stat} | {r['reduced']:.1f} | {r['multibody']:.1f} | "
                        f"{_fmt(r.get('reduced_paper_cable'))} |")
+    out += aero_lines(v)
     if figures:
         out += ["", "## Figures", ""]
         for cap, path in figures.items():

@@ -10,6 +10,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from turbine.aero_coupling import AERO_MODES
 from turbine.case import Case
 from turbine.constants import PAPER_DAMPER_LOCATION_FRACTION, PAPER_MASS_RATIO, RPM_TO_RAD_S
 from turbine.devices import DEVICE_KINDS, make_devices
@@ -53,6 +54,7 @@ class RunOptions:
     bts: str | None = None
     allow_unstable: bool = False
     design_seed: int | None = None        # seed of the loads the stroke-aware weights are tuned on (default seed + 1000)
+    aero: str = "one-way"                 # 'two-way': the blades' own velocities in the inflow (turbine/aero_coupling.py)
 
     @property
     def design_seed_used(self) -> int:
@@ -66,6 +68,8 @@ class RunOptions:
         if self.tuning not in TUNING_CHOICES:
             raise ModelInputError(f"--tuning = {self.tuning!r} is not one of {', '.join(TUNING_CHOICES)}")
         check_range("--tension", self.tension_n, 0.0, 1e7, "N")
+        if self.aero not in AERO_MODES:
+            raise ModelInputError(f"--aero = {self.aero!r} is not one of {', '.join(AERO_MODES)}")
         if self.design_seed is not None:
             check_range("design_seed", self.design_seed, 0, 2**32 - 1)
         check_range("--rpm", self.rpm, 0.0, 20.0, "rpm")
@@ -125,7 +129,7 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
     dev = devices_for(tb, o)
     _check_fits_the_blade(tb, o)
     case = Case(tb, dev, rpm=o.rpm, duration_s=o.duration_s, dt_s=o.dt_s, loads=loads.as_case_loads(),
-                cable_model=o.cable, meta=dict(wind_m_s=o.wind_m_s, ti=o.ti, seed=o.seed,
+                cable_model=o.cable, aero=o.aero, meta=dict(wind_m_s=o.wind_m_s, ti=o.ti, seed=o.seed,
                                                pitch_deg=loads.pitch_deg, tension_n=o.tension_n))
     _check_time_step(case)
     if o.device == "tmd":
@@ -151,7 +155,10 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
                 design_loads = loads if o.bts else make_loads(
                     tb, o.wind_m_s, o.ti, o.design_seed_used, o.duration_s, o.dt_s, o.rpm, o.pitch_deg,
                     allow_beyond_cut_out=o.allow_beyond_cut_out)
-            fb, rec = stroke_aware_lqr(replace(case, loads=design_loads.as_case_loads()), design=o.design)
+            # designed one-way: a two-way run gets the controller of the one-way run, so the two
+            # differ by the aerodynamic coupling alone
+            fb, rec = stroke_aware_lqr(replace(case, loads=design_loads.as_case_loads(), aero="one-way"),
+                                       design=o.design)
             rec["design_seed"] = None if o.bts else o.design_seed_used
             info["stroke_aware"] = rec
         case = replace(case, controller=fb)
