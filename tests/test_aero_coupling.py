@@ -165,3 +165,85 @@ def test_multibody_free_decay_against_the_linearized_damping(nrel):
     assert pred["edge"]["damping_ratio"] > 5 * pred["edge"]["structural_damping_ratio"]
     got = decay_damping("multibody", case, pred, opt)
     assert got["edge"]["damping_ratio"] == pytest.approx(pred["edge"]["damping_ratio"], rel=0.03)
+
+
+def test_multibody_nodal_damping_reproduces_the_bem_load_change(nrel):
+    """The load carrier's damping matrix and rigid-rotation force (multibody_model/aero_coupling.py)
+    for a node velocity field (rigid rotation + a small in- and out-of-plane field on each blade):
+    the nodal forces equal the consistent nodal loads of the nonlinear frozen-induction BEM load
+    change at the stations (velocities interpolated from the nodes), directions and signs included."""
+    from multibody_model.aero_coupling import NodalAeroDamping, interpolation_matrix
+    from multibody_model.assembly import MultibodyOptions, build_assembly, load_weights
+    aero, th, U, res = _steady(nrel)
+    tab = derivative_table(aero, 11.0, 13.0, OM, th)
+    asm = build_assembly(nrel, make_devices("none", nrel), psi_start=0.0, options=MultibodyOptions(),
+                         station_r_m=aero.span_m, two_way=True)
+    x = asm.sections.x_nodes_m
+    r = nrel.hub_radius_m + x
+    W = load_weights(x, aero.span_m)
+    nd = NodalAeroDamping(tab, x, r, W, asm.load_coord, asm.n_load)
+    psi = 0.4
+    f = np.zeros(asm.n_load)
+    D = nd.update(np.tile(U, (3, 1)), psi, OM, f).Convert2DenseMatrix()
+    h = 1e-3
+    v = np.zeros(asm.n_load)
+    shapes = [(np.sin(np.pi * x / x[-1]), x / x[-1]), (x**2 / x[-1] ** 2, -0.5 * x / x[-1]), (0.3 * x / x[-1], np.ones_like(x))]
+    N = interpolation_matrix(x, aero.span_m)
+    lc = asm.load_coord
+    for i, (vin, vout) in enumerate(shapes):
+        ps = psi + 2 * np.pi * i / 3
+        e_in = np.array([0.0, np.cos(ps), -np.sin(ps)])
+        vel = (h * vin + OM * r)[:, None] * e_in + (h * vout)[:, None] * np.array([1.0, 0.0, 0.0])
+        v[lc[i]] = vel
+    F = -D @ v + f
+    p0 = frozen_induction_loads(aero, res.a, res.a_prime, U, OM, th)
+    for i, (vin, vout) in enumerate(shapes):
+        ps = psi + 2 * np.pi * i / 3
+        e_in = np.array([0.0, np.cos(ps), -np.sin(ps)])
+        pn, pt = frozen_induction_loads(aero, res.a, res.a_prime, U, OM, th, h * (N @ vout), h * (N @ vin))
+        ref_out, ref_in = W @ (pn - p0[0]), W @ (pt - p0[1])
+        got = F[lc[i]]                                  # (nn, 3) global
+        assert np.allclose(got[:, 0], ref_out, rtol=1e-3, atol=1e-4 * np.max(np.abs(ref_out)))
+        assert np.allclose(got @ e_in, ref_in, rtol=1e-3, atol=1e-4 * np.max(np.abs(ref_in)))
+        # nothing radial
+        e_r = np.array([0.0, np.sin(ps), np.cos(ps)])
+        assert np.max(np.abs(got @ e_r)) < 1e-9 * np.max(np.abs(ref_out))
+
+
+def test_cli_two_way(capsys):
+    import json
+    from validation.cli import main
+    assert main(["frequencies", "--aero", "two-way", "--json"]) == 2          # needs --wind
+    assert "--wind" in capsys.readouterr().err
+    assert main(["frequencies", "--model", "reduced", "--wind", "12", "--aero", "two-way", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    d = out["models"]["reduced"]["damping"]
+    assert out["aero"] == "two-way" and d["pitch_deg"] == pytest.approx(3.83)
+    for state in ("parked", "rotating"):
+        for mode in ("edge", "flap"):
+            assert d[state][mode]["damping_ratio"] > d[state][mode]["structural_damping_ratio"]
+    assert main(["simulate", "--device", "none", "--duration", "20", "--aero", "two-way", "--json"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert s["aero"] == "two-way"
+    assert main(["stability", "--device", "tmd", "--aero", "two-way", "--wind", "12", "--json"]) == 0
+    st = json.loads(capsys.readouterr().out)
+    assert st["aero"] == "two-way" and st["stable"] is True
+    assert main(["simulate", "--aero", "three-way"]) == 2
+
+
+def test_two_way_damping_moves_every_floquet_multiplier_inward(nrel):
+    """At 12 m/s, pitch 3.83 deg (attached flow) the aerodynamic damping of every blade mode is
+    positive (the README's table), so with it the largest multiplier of each device case (open
+    loop: none, TMD; closed loop: ATMD) does not grow. (Not a theorem: stalled at 18 m/s, pitch 0,
+    the edgewise aerodynamic damping is negative.)"""
+    from reduced_model.design import design_lqr
+    from reduced_model.stability import floquet_stability
+    case = steady_case(nrel, 12.0, 12.1, "two-way", duration_s=1.0)
+    for kind in ("none", "tmd", "atmd"):
+        c = Case(nrel, make_devices(kind, nrel), loads=case.loads)
+        if kind == "atmd":
+            c = replace(c, controller=design_lqr(c, "frozen", reference="zero")[0])
+        one = floquet_stability(c)["max_floquet_multiplier"]
+        two = floquet_stability(replace(c, aero="two-way"))
+        assert two["stable"]
+        assert two["max_floquet_multiplier"] <= one + 1e-12, kind

@@ -277,15 +277,20 @@ def _damping_finding(damping: dict, plan) -> dict:
                    f"{100 * damping['reduced'][mode]['damping_ratio']:.2f} %, multibody decay "
                    f"{100 * damping['multibody'][mode]['damping_ratio']:.2f} %")
     fc = {m: (damping[m]["edge"].get("flap_content"), damping[m]["edge"].get("flap_phase_deg"))
-          for m in ("reduced", "multibody")}
+          for m in ("reduced", "multibody", "multibody_unloaded")}
+    un = damping["multibody_unloaded"]["edge"]["damping_ratio"]
     return {"name": "damping.two_way", "value": damping["multibody"]["edge"]["damping_ratio"], "unit": "-",
             "detail": damping,
             "text": f"collective modes at {plan.wind_m_s:g} m/s, {plan.rpm:g} rpm, two-way: " + "; ".join(txt)
-                    + f". The edgewise mode's out-of-plane content (collective flap over edge amplitude, phase): "
-                      f"reduced {fc['reduced'][0]:+.3f} at {fc['reduced'][1]:.0f} deg, multibody "
-                      f"{fc['multibody'][0]:+.3f} at {fc['multibody'][1]:.0f} deg; the edgewise aerodynamic damping "
-                      f"comes from that flap motion (turbine/aero_damping.py), so where the beam's edgewise mode moves "
-                      f"out of plane differently from one assumed shape per direction, its damping differs"}
+                    + f". About the undeformed blade (the same damping, no mean loads) the multibody's edge mode has "
+                      f"{100 * un:.2f} % ({100 * (un / p['edge']['damping_ratio'] - 1):+.1f} % from the prediction): the "
+                      f"linearization and its projection hold; under the mean loads the beam's steady flap deflection "
+                      f"couples its edgewise mode to flap through the deflected geometry and the edgewise damping falls by "
+                      f"{100 * (1 - damping['multibody']['edge']['damping_ratio'] / un):.0f} %, which a model linearized "
+                      f"about the undeformed blade cannot show. The edgewise mode's out-of-plane content (collective flap "
+                      f"over edge amplitude, phase): reduced {fc['reduced'][0]:+.3f} at {fc['reduced'][1]:.0f} deg, "
+                      f"multibody loaded {fc['multibody'][0]:+.3f} at {fc['multibody'][1]:.0f} deg, unloaded "
+                      f"{fc['multibody_unloaded'][0]:+.3f} at {fc['multibody_unloaded'][1]:.0f} deg"}
 
 
 # --- the run --------------------------------------------------------------------------------
@@ -360,6 +365,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         from validation.damping import decay_damping, predicted_damping, steady_case
         damp_case = steady_case(turbine, plan.wind_m_s, plan.rpm, "two-way")
         damp_pred = predicted_damping(damp_case)
+        damp_case_unloaded = steady_case(turbine, plan.wind_m_s, plan.rpm, "two-way", mean_loads=False)
     jobs = {}
     for label in plan.cases:       # longest first
         jobs[("run", label)] = (mb_sim, (built[label][0], mbo_run), {})
@@ -370,6 +376,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         for label in plan.cases:
             jobs[("run_two_way", label)] = (mb_sim, (replace(built[label][0], aero="two-way"), mbo_run), {})
         jobs[("decay", "multibody")] = (decay_damping, ("multibody", damp_case, damp_pred, mbo), {})
+        jobs[("decay_unloaded", "multibody")] = (decay_damping, ("multibody", damp_case_unloaded, damp_pred, mbo), {})
     for rpm in dict.fromkeys((plan.rpm, *plan.multibody_campbell_rpm, 0.0)):
         jobs[("frequencies", rpm)] = (mb_freq, (turbine, rpm, mbo), {})
     _log(f"{len(jobs)} multibody runs ({plan.duration_s:g} s cases, free decays, eigenvalues) on "
@@ -603,13 +610,17 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     if plan.two_way:
         from validation.damping import decay_damping
         damping = {"predicted": damp_pred, "reduced": decay_damping("reduced", damp_case, damp_pred),
-                   "multibody": mb_out[("decay", "multibody")]}
-        for model in ("reduced", "multibody"):
+                   "multibody": mb_out[("decay", "multibody")],
+                   "multibody_unloaded": mb_out[("decay_unloaded", "multibody")]}
+        for model in ("reduced", "multibody", "multibody_unloaded"):
             for mode in ("edge", "flap"):
+                how = ("about the undeformed blade (the operating point's damping, not its mean loads)"
+                       if model.endswith("unloaded") else "about the steady loaded state")
                 checks.append(_rel(f"damping.two_way.{model}.{mode}", damping[model][mode]["damping_ratio"],
                                    damp_pred[mode]["damping_ratio"], "damping_linearized", "-",
                                    f"collective {mode} mode, {plan.wind_m_s:g} m/s, {plan.rpm:g} rpm, pitch "
-                                   f"{damp_case.meta['pitch_deg']:g} deg, no gravity; free decay (value) vs prediction"))
+                                   f"{damp_case.meta['pitch_deg']:g} deg, no gravity, {how}; free decay (value) vs "
+                                   f"prediction"))
         findings.append(_damping_finding(damping, plan))
 
     # ---- detuning: the reduced model's TMD reduction against its tuning frequency ---------------

@@ -36,13 +36,21 @@ PULSE = dict(p_n_m=300.0, duration_s=0.1)
 
 
 def steady_case(turbine, wind_m_s: float, rpm: float, aero: str = "two-way", pitch_deg: float | None = None,
-                duration_s: float = DECAY_S) -> Case:
+                duration_s: float = DECAY_S, mean_loads: bool = True) -> Case:
+    """The steady state of the decays. mean_loads=False keeps the aerodynamic damping of that
+    operating point (its section derivatives) but not its mean loads: the blade decays about its
+    undeformed shape, the state the reduced model is linearized about (it has no deflected
+    geometry), so the two cases separate the linearization from the loaded beam's geometry."""
     pitch = steady_pitch_deg(wind_m_s) if pitch_deg is None else pitch_deg
     loads = make_loads(turbine, wind_m_s, 0.0, 1, duration_s=duration_s, rpm=rpm, pitch_deg=pitch,
                        shear_exponent=0.0)
+    if not mean_loads:
+        zero = np.zeros_like(loads.pN)
+        loads = replace(loads, pN=zero, pT=zero, generalized={k: np.zeros_like(v) for k, v in loads.generalized.items()},
+                        meta=dict(loads.meta, mean_loads=False))
     return Case(turbine, make_devices("none", turbine), rpm=rpm, duration_s=duration_s,
                 loads=loads.as_case_loads(), gravity=False, aero=aero,
-                meta=dict(wind_m_s=wind_m_s, pitch_deg=pitch, loads_set=loads))
+                meta=dict(wind_m_s=wind_m_s, pitch_deg=pitch, mean_loads=mean_loads, loads_set=loads))
 
 
 def predicted_damping(case: Case) -> dict:

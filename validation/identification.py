@@ -51,7 +51,8 @@ def matrix_pencil(x: np.ndarray, dt: float, order: int = 16, samples_per_s: floa
     # amplitudes by least squares on the Vandermonde matrix (with the moving mean's gain)
     k = np.arange(n)[:, None]
     Z = z[None, :] ** k
-    a = np.linalg.lstsq(Z, y.astype(complex), rcond=None)[0]
+    scale = np.linalg.norm(Z, axis=0)             # growing and decaying columns on one scale
+    a = np.linalg.lstsq(Z / scale, y.astype(complex), rcond=None)[0] / scale
     s = np.log(z.astype(complex)) / h
     out = []
     for sk, ak in zip(s, a):
@@ -62,9 +63,12 @@ def matrix_pencil(x: np.ndarray, dt: float, order: int = 16, samples_per_s: floa
 
 
 def damped_mode_near(x: np.ndarray, dt: float, natural_hz: float, rel_band: float = 0.35, **kw) -> Pole:
-    """The largest pole of x whose natural frequency is within rel_band of natural_hz."""
-    poles = [p for p in matrix_pencil(x, dt, **kw) if abs(p.natural_hz / natural_hz - 1.0) <= rel_band
-             and 0.0 < p.damping_ratio < 1.0]
+    """The largest pole of x whose natural frequency is within rel_band of natural_hz (poles under
+    1e-4 of the largest amplitude are the fit's noise, not modes)."""
+    all_ = matrix_pencil(x, dt, **kw)
+    floor = 1e-4 * max((p.amplitude for p in all_), default=0.0)
+    poles = [p for p in all_ if abs(p.natural_hz / natural_hz - 1.0) <= rel_band
+             and 0.0 < p.damping_ratio < 1.0 and p.amplitude >= floor]
     if not poles:
         raise ValueError(f"no damped mode within {100 * rel_band:.0f} % of {natural_hz:.3f} Hz in the free decay")
     return poles[0]

@@ -13,10 +13,11 @@ _BANDS = ("the in-plane tip response is 1P gravity (70-87 % of its variance) and
 _TENSION = ("the steel cable's tension follows the blade's flap and in-plane motion; the reduced model's constant "
             "tension does not matter for the response (finding cable.ccatmd200.elasticity)")
 
-_EDGE_DAMPING = ("two-way, the beam's collective edgewise mode gets 15 % less damping (1.22 %) than structural + "
-                 "linearized BEM damping on the reduced model's two shapes predicts (1.43 %), while its flap mode and the "
-                 "nodal in-plane damping alone match within 1 % (tests/test_aero_coupling.py): the edgewise aerodynamic "
-                 "damping comes from the flap motion in the edgewise mode, and the beam's differs (finding damping.two_way)")
+_EDGE_DAMPING = ("two-way, about its steady loaded state the beam's collective edgewise mode gets 15 % less damping "
+                 "(1.22 %) than the linearization predicts (1.43 %); about the undeformed blade, with the same aerodynamic "
+                 "damping, it gets 1.51 % (+6 %, passes): the steady flap deflection couples the edgewise mode to flap "
+                 "through the deflected geometry, which the reduced model, linearized about the undeformed blade, does not "
+                 "have (finding damping.two_way)")
 
 KNOWN_FAILURES = {
     "full": {

@@ -2,7 +2,8 @@
 
 The reduced model runs every case on every seed, with the paper's cable forces (to reproduce its
 numbers) and with the consistent ones; the multibody model runs every case on the first seed
-(600 s of it costs minutes). Our numbers are mean ± std over seeds; the paper's seeds are unknown.
+(600 s of it costs minutes). Both also run every case with two-way aerodynamics (the consistent
+cable, the same controller): the paper's one-way loads leave out the blades' aerodynamic damping. Our numbers are mean ± std over seeds; the paper's seeds are unknown.
 A reduction compares a controlled run with the uncontrolled run on the same seed and model.
 """
 from __future__ import annotations
@@ -16,7 +17,12 @@ from turbine.constants import NREL_CUT_IN_WIND_M_S
 
 from .paper_results import PAPER_CASES, PAPER_RESULTS
 
-__all__ = ["run_paper", "case_metrics", "PAPER_MIN_WIND_M_S"]
+__all__ = ["run_paper", "case_metrics", "PAPER_MIN_WIND_M_S", "VARIANTS"]
+
+VARIANTS = ("reduced_paper_cable", "reduced_consistent_cable", "reduced_own_tuning", "multibody", "reduced_two_way",
+            "multibody_two_way")
+"""Columns of the table: the reduced model with each cable model (one-way, the paper's loads), with its
+own tuning, the multibody; then both with two-way aerodynamics (turbine/aero_coupling.py)."""
 
 PAPER_MIN_WIND_M_S = NREL_CUT_IN_WIND_M_S
 """At 18 m/s, TI 30 % the Gaussian field dips below zero at a few stations; the sampled wind is
@@ -96,6 +102,11 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
                 if seed == 1:
                     runs.setdefault(label, {})["reduced" if cab == "consistent" or dev != "ccatmd" else
                                                "reduced_paper_cable"] = r
+            # two-way aerodynamics (consistent cable, the same controller): what the one-way loads hide
+            r2 = red_sim(replace(case, cable_model="consistent", aero="two-way"))
+            per_seed.setdefault(("reduced_two_way", seed), {})[label] = _stats(r2)
+            if seed == 1:
+                runs.setdefault(label, {})["reduced_two_way"] = r2
             # the same device tuned to this model's own in-plane frequency (the paper tuned to its own)
             if dev == "none":
                 per_seed.setdefault(("reduced_own_tuning", seed), {})[label] = per_seed[("reduced_consistent_cable", seed)][label]
@@ -108,21 +119,24 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
                 from multibody_model import MultibodyOptions
                 from multibody_model import simulate as mb_sim
                 mbo = mb_options or MultibodyOptions()
-                mb_jobs[(label, seed)] = (mb_sim, (case, replace(mbo, progress=verbose and workers <= 1)), {})
+                for aero in ("one-way", "two-way"):
+                    mb_jobs[(label, seed, aero)] = (mb_sim, (replace(case, aero=aero),
+                                                             replace(mbo, progress=verbose and workers <= 1)), {})
     if mb_jobs:
         log(f"{len(mb_jobs)} multibody runs ({duration_s:g} s) on {max(workers, 1)} worker(s)")
-        for (label, seed), m in run_jobs(mb_jobs, workers, progress=verbose, label="multibody").items():
+        for (label, seed, aero), m in run_jobs(mb_jobs, workers, progress=verbose, label="multibody").items():
+            variant = "multibody" if aero == "one-way" else "multibody_two_way"
             if seed == 1:
-                runs[label]["multibody"] = m
+                runs[label][variant] = m
             if not m.failed:
-                per_seed.setdefault(("multibody", seed), {})[label] = _stats(m)
+                per_seed.setdefault((variant, seed), {})[label] = _stats(m)
     table = []
     for label, dev, tension, wind, ti in PAPER_CASES:
         if dev == "none":
             continue
         row = {"case": label, "device": dev, "tension_N": tension, "wind_m_s": wind, "ti": ti,
                "paper": PAPER_RESULTS.get(label, {}), "ours": {}}
-        for variant in ("reduced_paper_cable", "reduced_consistent_cable", "reduced_own_tuning", "multibody"):
+        for variant in VARIANTS:
             vals = {}
             for (v, seed), st in per_seed.items():
                 if v != variant or label not in st:
@@ -157,11 +171,12 @@ def paper_markdown(p: dict, figures: dict, recording: str | None) -> str:
     keys = ("p2p_reduction_pct", "p2p_vs_tmd_pct", "p2p_vs_atmd_pct", "peak_reduction_pct", "std_reduction_pct",
             "out_of_plane_p2p_reduction_pct", "peak_force_N")
     out += ["| case | quantity | paper | reduced, paper cable | reduced, consistent cable | reduced, own tuning "
-            "(consistent cable) | multibody |", "|---|---|---|---|---|---|---|"]
+            "(consistent cable) | multibody | reduced, two-way (consistent cable) | multibody, two-way |",
+            "|---|---|---|---|---|---|---|---|---|"]
     for row in p["cases"]:
         for k in keys:
             cells = []
-            for variant in ("reduced_paper_cable", "reduced_consistent_cable", "reduced_own_tuning", "multibody"):
+            for variant in VARIANTS:
                 s = row["ours"].get(variant, {}).get(k)
                 cells.append("-" if s is None else (f"{s['mean']:.1f} ± {s['std']:.1f}" if s["n"] > 1 else f"{s['mean']:.1f}"))
             if all(c == "-" for c in cells) and k not in row["paper"]:

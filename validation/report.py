@@ -95,12 +95,14 @@ def aero_lines(v: dict) -> list:
     d = v.get("damping")
     if d:
         out += ["", "### Damping ratios, two-way (collective modes, free decay vs linearized prediction)", "",
-                "| mode | structural | predicted (structural + linearized BEM) | reduced decay | multibody decay |",
-                "|---|---|---|---|---|"]
+                "| mode | structural | predicted (structural + linearized BEM) | reduced decay | multibody decay, "
+                "loaded | multibody decay, undeformed |", "|---|---|---|---|---|---|"]
         for mode in ("edge", "flap"):
             p = d["predicted"][mode]
+            un = d.get("multibody_unloaded", {}).get(mode, {}).get("damping_ratio")
             out.append(f"| {mode} | {100 * p['structural_damping_ratio']:.3f} % | {100 * p['damping_ratio']:.3f} % | "
-                       f"{100 * d['reduced'][mode]['damping_ratio']:.3f} % | {100 * d['multibody'][mode]['damping_ratio']:.3f} % |")
+                       f"{100 * d['reduced'][mode]['damping_ratio']:.3f} % | {100 * d['multibody'][mode]['damping_ratio']:.3f} % | "
+                       f"{'-' if un is None else f'{100 * un:.3f} %'} |")
     return out
 
 
