@@ -242,13 +242,21 @@ def _aero_neglect_findings(metrics: dict) -> list[dict]:
                 r2 = m.get("reduction_percent_two_way", {}).get(stat, {}).get(model)
                 row[f"{stat}_reduction_one_way_pct"] = r1
                 row[f"{stat}_reduction_two_way_pct"] = r2
+            if label != "none" and model in metrics.get("none", {}) and f"{model}_two_way" in metrics.get("none", {}):
+                # the device's own effect: the edgewise band it is tuned to
+                for aero, key in (("one_way", model), ("two_way", f"{model}_two_way")):
+                    b0 = metrics["none"][key]["in_plane"]["band_std"]["edge"]
+                    row[f"edge_band_reduction_{aero}_pct"] = 100 * (1 - m[key]["in_plane"]["band_std"]["edge"] / b0)
             rows.setdefault(label, {})[model] = row
     if "none" in rows:
         parts = []
         for model, r in rows["none"].items():
+            share = lambda b, t: 100 * (b / t) ** 2
             parts.append(f"{model}: in-plane std {r['std_one_way_m']:.3f} -> {r['std_two_way_m']:.3f} m, edgewise band "
-                         f"{r['edge_band_std_one_way_m']:.3f} -> {r['edge_band_std_two_way_m']:.3f} m, out-of-plane "
-                         f"std {r['out_of_plane_std_one_way_m']:.3f} -> {r['out_of_plane_std_two_way_m']:.3f} m")
+                         f"{r['edge_band_std_one_way_m']:.3f} -> {r['edge_band_std_two_way_m']:.3f} m ("
+                         f"{share(r['edge_band_std_one_way_m'], r['std_one_way_m']):.1f} -> "
+                         f"{share(r['edge_band_std_two_way_m'], r['std_two_way_m']):.1f} % of the in-plane variance), "
+                         f"out-of-plane std {r['out_of_plane_std_one_way_m']:.3f} -> {r['out_of_plane_std_two_way_m']:.3f} m")
         out.append({"name": "aero_neglect.uncontrolled", "value": rows["none"].get("multibody", {}).get("std_two_way_m"),
                     "unit": "m", "detail": rows["none"],
                     "text": "uncontrolled, one-way -> two-way aerodynamics: " + "; ".join(parts)})
@@ -260,7 +268,9 @@ def _aero_neglect_findings(metrics: dict) -> list[dict]:
             if r["p2p_reduction_one_way_pct"] is None or r["p2p_reduction_two_way_pct"] is None:
                 continue
             dev.append(f"{label} {model} p2p {r['p2p_reduction_one_way_pct']:+.1f} -> {r['p2p_reduction_two_way_pct']:+.1f} %, "
-                       f"std {r['std_reduction_one_way_pct']:+.1f} -> {r['std_reduction_two_way_pct']:+.1f} %")
+                       f"std {r['std_reduction_one_way_pct']:+.1f} -> {r['std_reduction_two_way_pct']:+.1f} %, edgewise band "
+                       f"{r.get('edge_band_reduction_one_way_pct', float('nan')):+.0f} -> "
+                       f"{r.get('edge_band_reduction_two_way_pct', float('nan')):+.0f} %")
     if dev:
         out.append({"name": "aero_neglect.reductions", "value": None, "unit": "%", "detail": rows,
                     "text": "in-plane tip reductions against the uncontrolled run of the same model and aerodynamics, "

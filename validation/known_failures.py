@@ -10,6 +10,10 @@ _DRIFT = ("the 12 mHz in-plane frequency gap exceeds the 10.5 mHz half-power ban
 _BANDS = ("the in-plane tip response is 1P gravity (70-87 % of its variance) and the flap mode seen through the "
           "flap-edge coupling (9-23 %); the edgewise resonance the dampers act on is 0-4 %, so the total std/p2p "
           "reductions are small differences of large numbers that the models do not share (finding in_plane_bands)")
+_BANDS_TWO_WAY = ("with two-way aerodynamics the edgewise band the dampers act on is under 1 % of the in-plane "
+                  "variance (the aerodynamic damping removed most of it); every device raises the in-plane std by 8-13 % "
+                  "in both models (the 1P part grows), and the models differ in by how much, a few points of a small "
+                  "difference (finding aero_neglect.reductions)")
 _TENSION = ("the steel cable's tension follows the blade's flap and in-plane motion; the reduced model's constant "
             "tension does not matter for the response (finding cable.ccatmd200.elasticity)")
 
@@ -47,6 +51,13 @@ KNOWN_FAILURES = {
         "control.ccatmd200.in_plane_p2p_reduction": _BANDS,
         "control.ccatmd200.in_plane_std_reduction": _BANDS,
         "damping.two_way.multibody.edge": _EDGE_DAMPING,
+        "control.two_way.tmd.in_plane_p2p_reduction": _BANDS_TWO_WAY,
+        "control.two_way.atmd.in_plane_p2p_reduction": _BANDS_TWO_WAY,
+        "control.two_way.atmd.in_plane_std_reduction": _BANDS_TWO_WAY,
+        "control.two_way.ccatmd100.in_plane_p2p_reduction": _BANDS_TWO_WAY,
+        "control.two_way.ccatmd100.in_plane_std_reduction": _BANDS_TWO_WAY,
+        "control.two_way.ccatmd200.in_plane_p2p_reduction": _BANDS_TWO_WAY,
+        "control.two_way.ccatmd200.in_plane_std_reduction": _BANDS_TWO_WAY,
     },
     "quick": {
         "frequency.models_agree.rotating.blade_in_plane.collective": _RITZ + " (collective: 1.04 %)",

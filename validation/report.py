@@ -83,15 +83,17 @@ def aero_lines(v: dict) -> list:
         allrows["none"] = none
     out = ["", "## One-way vs two-way aerodynamics (blade 1 in-plane tip)", "",
            "| case | model | std one-way (m) | std two-way (m) | p2p one-way (m) | p2p two-way (m) | std reduction "
-           "one-way | std reduction two-way | p2p reduction one-way | p2p reduction two-way |",
-           "|---|---|---|---|---|---|---|---|---|---|"]
+           "one-way | std reduction two-way | p2p reduction one-way | p2p reduction two-way | edgewise-band reduction "
+           "one-way | edgewise-band reduction two-way |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     pct = lambda x: "-" if x is None else f"{x:+.1f} %"
     for label in ["none"] + [k for k in allrows if k != "none"]:
         for model, r in allrows.get(label, {}).items():
             out.append(f"| {label} | {model} | {r['std_one_way_m']:.3f} | {r['std_two_way_m']:.3f} | "
                        f"{r['p2p_one_way_m']:.3f} | {r['p2p_two_way_m']:.3f} | {pct(r.get('std_reduction_one_way_pct'))} | "
                        f"{pct(r.get('std_reduction_two_way_pct'))} | {pct(r.get('p2p_reduction_one_way_pct'))} | "
-                       f"{pct(r.get('p2p_reduction_two_way_pct'))} |")
+                       f"{pct(r.get('p2p_reduction_two_way_pct'))} | {pct(r.get('edge_band_reduction_one_way_pct'))} | "
+                       f"{pct(r.get('edge_band_reduction_two_way_pct'))} |")
     d = v.get("damping")
     if d:
         out += ["", "### Damping ratios, two-way (collective modes, free decay vs linearized prediction)", "",
