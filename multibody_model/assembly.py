@@ -24,7 +24,7 @@ from turbine.devices import DeviceSet
 from turbine.errors import ModelInputError
 from turbine.frames import chord_axis
 
-from .sections import BladeBeamSections, blade_beam_sections
+from .sections import SECTION_SOURCES, BladeBeamSections, blade_beam_sections
 
 __all__ = ["MultibodyOptions", "Assembly", "build_assembly", "DEFAULT_ELEMENTS"]
 
@@ -59,6 +59,7 @@ class MultibodyOptions:
                                           # between); 2: in-plane tip correlation 0.99992, std -0.25 % vs 1 (benchmarks)
     load_jacobian: str = "zero"           # 'zero' (declared) or 'numerical' (Exudyn's default, before issue 13)
     damping_scale: float = 1.0
+    sections: str = "auto"                # blade sections: auto | beamdyn | report | elastodyn (sections.py)
     progress: bool = False
 
     def __post_init__(self):
@@ -71,6 +72,8 @@ class MultibodyOptions:
                                   "converge at the start, benchmarks/README.md)")
         if self.load_jacobian not in ("zero", "numerical"):
             raise ModelInputError(f"load_jacobian = {self.load_jacobian!r} is not one of zero, numerical")
+        if self.sections not in SECTION_SOURCES:
+            raise ModelInputError(f"sections = {self.sections!r} is not one of {', '.join(SECTION_SOURCES)}")
         if not 0.0 <= self.spectral_radius <= 1.0:
             raise ModelInputError(f"spectral_radius = {self.spectral_radius:g} is outside 0..1")
 
@@ -153,7 +156,8 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
     x0s = [d.location_m for d in devices.blade] if devices.has_dampers else []
     if len(set(x0s)) > 1:
         raise ModelInputError("the multibody model needs the three blade dampers at the same location_m")
-    sec = blade_beam_sections(turbine, options.n_elements, flap_hz, edge_hz, extra_nodes_m=x0s)
+    sec = blade_beam_sections(turbine, options.n_elements, flap_hz, edge_hz, extra_nodes_m=x0s,
+                              source=options.sections)
     nac = turbine.nacelle
     g = GRAVITY_M_S2 if gravity else 0.0
 
@@ -208,10 +212,9 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
             blade_ref[i, k] = pos
         for k in range(nn - 1):
             bs = exu.BeamSection()
-            bs.stiffnessMatrix = np.diag([sec.ea[k], sec.ga[k], sec.ga[k], sec.gj[k],
-                                          sec.ei_flap[k], sec.ei_edge[k]]).tolist()
+            bs.stiffnessMatrix = sec.stiffness[k].tolist()
             bs.massPerLength = float(sec.mass[k])
-            bs.inertia = np.diag([sec.i_flap[k] + sec.i_edge[k], sec.i_flap[k], sec.i_edge[k]]).tolist()
+            bs.inertia = sec.inertia[k].tolist()
             beam = mbs.AddObject(ei.ObjectBeamGeometricallyExact(
                 nodeNumbers=[nodes[k], nodes[k + 1]], length=float(xn[k + 1] - xn[k]), sectionData=bs))
             if g:
@@ -221,7 +224,7 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
             # (measured: free-decay damping ~0), so a rotational dashpot across each element carries
             # the stiffness-proportional bending/torsion damping, M = beta EI kappa' ~ (beta EI / le) dw
             le = float(xn[k + 1] - xn[k])
-            d_rot = options.damping_scale * np.array([sec.damping_flap_s * sec.gj[k], sec.damping_flap_s * sec.ei_flap[k],
+            d_rot = options.damping_scale * np.array([sec.damping_torsion_s * sec.gj[k], sec.damping_flap_s * sec.ei_flap[k],
                                                       sec.damping_edge_s * sec.ei_edge[k]]) / le
             D = np.zeros((6, 6))
             D[3:, 3:] = np.diag(d_rot)

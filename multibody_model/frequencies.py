@@ -29,6 +29,15 @@ _GROUPS = ("blade_in_plane", "blade_out_of_plane", "tower_side_side", "tower_for
 _COUNT = {"blade_in_plane": 3, "blade_out_of_plane": 3, "tower_side_side": 1, "tower_fore_aft": 1}
 
 
+def asm_sections(turbine, options: MultibodyOptions) -> dict:
+    """Which source the blade sections come from, and its notes (multibody_model/sections.py)."""
+    from .sections import blade_beam_sections
+    b = turbine.blade
+    s = blade_beam_sections(turbine, options.n_elements, math.sqrt(b.ke_out / b.m2_out) / (2 * math.pi),
+                            math.sqrt(b.ke_in / b.m2_in) / (2 * math.pi), source=options.sections)
+    return {"source": s.source, "notes": list(s.notes)}
+
+
 def parked_modes(turbine, options: MultibodyOptions | None = None, n_modes: int = 16) -> list[dict]:
     """[{frequency_hz, group, shares}] of the parked turbine without dampers, lowest first."""
     opt = options or MultibodyOptions()
@@ -144,7 +153,7 @@ def natural_frequencies(turbine, rpm: float, options: MultibodyOptions | None = 
     if rpm == 0:
         modes = parked_modes(turbine, opt)
         out = {"method": "Exudyn eigenvalues of the parked, undeformed system (undamped)",
-               "n_elements": opt.n_elements}
+               "n_elements": opt.n_elements, "sections": asm_sections(turbine, opt)}
         for g, n in _COUNT.items():
             f = sorted(m["frequency_hz"] for m in modes if m["group"] == g)[:n]
             out[f"{g}_hz"] = float(np.mean(f)) if f else float("nan")
@@ -168,7 +177,7 @@ def natural_frequencies(turbine, rpm: float, options: MultibodyOptions | None = 
     f_out0 = math.sqrt(b.ke_out / b.m2_out) / (2 * math.pi)
     out = {"method": "free decay after a tip pulse (no gravity, no wind), collective and cyclic "
                      "components fitted with a damped sinusoid", "n_elements": opt.n_elements,
-           "decay_s": decay_s}
+           "decay_s": decay_s, "sections": res.meta["sections"]}
     for g, q, f0 in (("blade_in_plane", qin, f_in0), ("blade_out_of_plane", qout, f_out0)):
         fs = sorted(fit_damped_frequency(c, dt, 0.8 * f0, 1.25 * f0)[0] for c in comps(q))
         out[f"{g}_hz"] = float(np.mean(fs))

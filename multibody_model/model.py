@@ -504,7 +504,8 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), n_elements=opt.n_elements,
                 solver_step_s=case.dt_s * opt.step_multiple,
                 version=package_version(), exudyn_build="fast" if FAST_BUILD else "checked",
-                cable_model_multibody=opt.cable if case.devices.has_cables else None, pre_roll_s=t_pre)
+                cable_model_multibody=opt.cable if case.devices.has_cables else None, pre_roll_s=t_pre,
+                sections=dict(source=asm.sections.source, notes=list(asm.sections.notes)))
     if case.devices.has_dampers:
         meta["stroke_exceeded"] = bool(drv.stop_hits.any())
         meta["stroke_exceeded_first_s"] = drv.stop_first_s

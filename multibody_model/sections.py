@@ -1,21 +1,33 @@
-"""Beam section data for the Exudyn blades, from the ElastoDyn deck and the report's Table 2-1.
+"""Beam section data for the Exudyn blades, from one of three sources, in this order:
 
-Per element (means over the element of the deck's piecewise-linear distributions):
-- bending: FlpStff about the principal flap axis, EdgStff about the edge axis; the node frames
-  are twisted by the structural twist, so the section matrix is diagonal in them;
-- EA and GJ: report Table 2-1 (not in the ElastoDyn deck), harmonic element means (exact for
-  a constant-strain element in series; the arithmetic mean made the outer blade 1.9x too stiff
-  axially, found by the cable-preload test against int dx / EA);
-- shear: not in either source; GA = SHEAR_FACTOR x EA (a stiff shear, the Euler-Bernoulli limit
-  the reduced model and the paper assume);
-- rotary inertia per length: FlpIner about the chord (flap rotation), EdgIner about the flap
-  axis (edge rotation), their sum polar; x AdjBlMs like the mass;
-- damping: stiffness proportional, per direction, 2 zeta / omega with omega the lone blade's
-  first flap / edge frequency, so the first modes get zeta = 0.477465 % (deck BldFlDmp/BldEdDmp);
-  applied by element dashpots (assembly.py), since the Exudyn beam ignores its damping matrix.
+1. ``beamdyn``: the turbine's BeamDyn blade (turbine/beamdyn.py): the full 6 x 6 stiffness
+   (couplings kept), mass, inertias, twist and the stiffness-proportional damping mu of the deck;
+   the mass-centre offsets are dropped (Exudyn's beam section has none: the largest is stated);
+2. ``report``: the ElastoDyn blade plus the NREL report's Table 2-1 (EA, GJ, rotary inertias),
+   when the deck's stations are that table's (the NREL 5 MW);
+3. ``elastodyn``: the ElastoDyn blade plus the stated defaults of ELASTODYN_DEFAULTS for what it
+   lacks, with a one-line warning.
+
+Per element (means over the element of the stations' piecewise-linear distributions): bending,
+mass, inertias and couplings arithmetic; EA, the shear stiffnesses and GJ harmonic (exact for a
+constant-strain element in series; the arithmetic mean made the outer NREL blade 1.9x too stiff
+axially, found by the cable-preload test against int dx / EA).
+
+Frames: the Exudyn node's local x is radial, y along the chord toward the leading edge, z = x
+cross y (turbine/frames.py); bending about y is flapwise, about z edgewise; stiffness order
+[EA, GAy, GAz, GJ, EIy, EIz]. This rotor turns the other way from OpenFAST's (about -X, seen
+from upwind: counter-clockwise), so a blade in it is the mirror image of the deck's, and the
+deck's section frame (x_l suction side, y_l trailing edge, z_l span, right-handed) maps onto
+ours by the reflection x = z_l, y = -y_l, z = -x_l: strains transform with R, curvatures
+(pseudovectors) with det(R) R = -R. For uncoupled sections this is a permutation.
+
+Damping: stiffness proportional, per direction, applied by element dashpots (assembly.py; the
+Exudyn beam ignores its damping matrix): from the deck's mu (BeamDyn), or 2 zeta / omega with
+omega the lone blade's first flap / edge frequency and zeta from ElastoDyn (BldFlDmp/BldEdDmp).
 """
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,10 +35,25 @@ import numpy as np
 from turbine.errors import ModelInputError
 from turbine.report_table import read_report_blade_table
 
-__all__ = ["BladeBeamSections", "blade_beam_sections", "SHEAR_FACTOR"]
+__all__ = ["BladeBeamSections", "blade_beam_sections", "SHEAR_FACTOR", "ELASTODYN_DEFAULTS", "SECTION_SOURCES",
+           "beamdyn_to_exudyn"]
 
 SHEAR_FACTOR = 10.0
-"""GA = 10 EA: shear deformation negligible (the reduced model is Euler-Bernoulli)."""
+"""GA = 10 EA where no deck gives the shear stiffness: shear negligible (the reduced model is
+Euler-Bernoulli)."""
+
+ELASTODYN_DEFAULTS = {
+    "ea_over_ei_flap_per_m2": 1.72,
+    "gj_over_ei_flap": 0.18,
+    "ga_over_ea": SHEAR_FACTOR,
+}
+"""What an ElastoDyn blade file lacks, when no BeamDyn deck or report table gives it: EA and GJ
+in proportion to the flapwise stiffness, at the median ratios of the NREL 5 MW (report Table
+2-1 over the ElastoDyn FlpStff: EA/EI_flap 0.54-20.8, median 1.72 m^-2; GJ/EI_flap 0.12-1.12,
+median 0.18); GA = 10 EA (shear rigid); no rotary inertia (Euler-Bernoulli, like the reduced
+model). A blade of other proportions should bring a BeamDyn deck."""
+
+SECTION_SOURCES = ("auto", "beamdyn", "report", "elastodyn")
 
 
 @dataclass(frozen=True)
@@ -34,61 +61,195 @@ class BladeBeamSections:
     x_nodes_m: np.ndarray       # (n+1,) node positions from the root
     twist_nodes_rad: np.ndarray
     mass: np.ndarray            # (n,) per element [kg/m]
-    ea: np.ndarray
-    ga: np.ndarray
-    gj: np.ndarray
-    ei_flap: np.ndarray
-    ei_edge: np.ndarray
-    i_flap: np.ndarray          # rotary inertia per length [kg m]
-    i_edge: np.ndarray
-    damping_flap_s: float       # 2 zeta / omega_flap [s]
-    damping_edge_s: float
+    stiffness: np.ndarray       # (n, 6, 6) Exudyn order [EA, GAy, GAz, GJ, EIy (flap), EIz (edge)]
+    inertia: np.ndarray         # (n, 3, 3) [kg m] about local x (polar), y (flap rotation), z (edge)
+    damping_flap_s: float       # stiffness-proportional coefficients [s]: flap bending
+    damping_edge_s: float       # edge bending
+    damping_torsion_s: float
+    source: str = "report"
+    notes: tuple = ()
 
     @property
     def n_elements(self) -> int:
         return self.mass.size
 
+    @property
+    def ea(self) -> np.ndarray:
+        return self.stiffness[:, 0, 0]
 
-def blade_beam_sections(turbine, n_elements: int, flap_hz: float, edge_hz: float,
-                        extra_nodes_m=()) -> BladeBeamSections:
-    """Uniform elements, plus nodes at extra_nodes_m (e.g. the damper at x0) if not on the grid."""
-    deck = turbine.deck.blades[0]
-    L = turbine.blade_length_m
+    @property
+    def gj(self) -> np.ndarray:
+        return self.stiffness[:, 3, 3]
+
+    @property
+    def ei_flap(self) -> np.ndarray:
+        return self.stiffness[:, 4, 4]
+
+    @property
+    def ei_edge(self) -> np.ndarray:
+        return self.stiffness[:, 5, 5]
+
+    @property
+    def coupled(self) -> bool:
+        off = self.stiffness - np.einsum("nii->ni", self.stiffness)[:, :, None] * np.eye(6)
+        return bool(np.any(off != 0))
+
+
+_R = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [-1.0, 0.0, 0.0]])   # x = z_l, y = -y_l, z = -x_l
+_T = np.block([[_R, np.zeros((3, 3))], [np.zeros((3, 3)), -_R]])        # strains with R, curvatures with det(R) R
+
+
+def beamdyn_to_exudyn(K_bd: np.ndarray) -> np.ndarray:
+    """A BeamDyn 6 x 6 sectional matrix (or a stack (..., 6, 6)) in this model's section frame."""
+    return _T @ np.asarray(K_bd) @ _T.T
+
+
+def _grid(L: float, n_elements: int, extra_nodes_m) -> np.ndarray:
     if n_elements < 2:
         raise ModelInputError(f"blade elements = {n_elements} must be >= 2")
-    rep = read_report_blade_table()
-    if rep.span_fraction.size != deck.span_fraction.size or np.max(np.abs(rep.span_fraction - deck.span_fraction)) > 1e-4:
-        raise ModelInputError("the multibody blade needs EA and GJ per station; they come from the NREL "
-                              "report's Table 2-1, which does not match this deck's stations")
     x = np.linspace(0.0, L, n_elements + 1)
     for xe in extra_nodes_m:
         if np.min(np.abs(x - xe)) > 1e-9 * L:
             x = np.sort(np.append(x, xe))
-    xs = deck.span_fraction * L
-    # element means of the piecewise-linear distributions (the element mass is exact)
-    fine = np.union1d(np.linspace(0.0, L, 40 * n_elements + 1), np.union1d(xs, x))
+    return x
 
-    def element_mean(values, grid):
-        """Mean over each element of a function sampled on grid (trapezoid integral / length)."""
+
+class _Means:
+    """Element means of distributions given at stations xs (piecewise linear between them)."""
+
+    def __init__(self, x: np.ndarray, xs: np.ndarray):
+        L = x[-1]
+        n = x.size - 1
+        self.x, self.xs = x, xs
+        self.fine = np.union1d(np.linspace(0.0, L, 40 * n + 1), np.union1d(xs, x))
+        self.fine_h = np.union1d(np.linspace(0.0, L, 400 * n + 1), np.union1d(xs, x))
+
+    def _mean(self, values, grid):
         c = np.concatenate(([0.0], np.cumsum(0.5 * (values[1:] + values[:-1]) * np.diff(grid))))
-        return np.diff(np.interp(x, grid, c)) / np.diff(x)
+        return np.diff(np.interp(self.x, grid, c)) / np.diff(self.x)
 
-    def interp(v):
-        return element_mean(np.interp(fine, xs, v), fine)
+    def arithmetic(self, v):
+        return self._mean(np.interp(self.fine, self.xs, np.asarray(v, dtype=float)), self.fine)
 
-    fine_h = np.union1d(np.linspace(0.0, L, 400 * n_elements + 1), np.union1d(xs, x))
+    def harmonic(self, v):
+        """le / int dx / v(x): a constant-strain element in series."""
+        return 1.0 / self._mean(1.0 / np.interp(self.fine_h, self.xs, np.asarray(v, dtype=float)), self.fine_h)
 
-    def harmonic(v):
-        # a constant-strain element in series: le / int dx / EA(x) is its exact axial (torsional)
-        # stiffness for the piecewise-linear EA; the arithmetic mean overstates it where EA drops
-        # fast (the last 1.5 m: 10x)
-        return 1.0 / element_mean(1.0 / np.interp(fine_h, xs, np.asarray(v, dtype=float)), fine_h)
+
+def _diag_stiffness(ea, ga, gj, ei_flap, ei_edge):
+    K = np.zeros((ea.size, 6, 6))
+    for i, v in enumerate((ea, ga, ga, gj, ei_flap, ei_edge)):
+        K[:, i, i] = v
+    return K
+
+
+def _diag_inertia(i_flap, i_edge):
+    J = np.zeros((i_flap.size, 3, 3))
+    J[:, 0, 0], J[:, 1, 1], J[:, 2, 2] = i_flap + i_edge, i_flap, i_edge
+    return J
+
+
+def _modal_damping(deck, flap_hz, edge_hz):
+    zf, ze = deck.flap_damping_ratio, deck.edge_damping_ratio
+    df, de = 2 * zf / (2 * np.pi * flap_hz), 2 * ze / (2 * np.pi * edge_hz)
+    return df, de, df
+
+
+def _report_matches(deck) -> bool:
+    rep = read_report_blade_table()
+    return rep.span_fraction.size == deck.span_fraction.size and \
+        float(np.max(np.abs(rep.span_fraction - deck.span_fraction))) <= 1e-4
+
+
+def _from_report(turbine, x, flap_hz, edge_hz) -> BladeBeamSections:
+    deck = turbine.deck.blades[0]
+    rep = read_report_blade_table()
+    xs = deck.span_fraction * turbine.blade_length_m
+    m = _Means(x, xs)
     adj = deck.adj_mass
-    ea = harmonic(rep.ea)
-    zeta_f, zeta_e = deck.flap_damping_ratio, deck.edge_damping_ratio
-    return BladeBeamSections(
-        x_nodes_m=x, twist_nodes_rad=np.interp(x, xs, deck.structural_twist_rad),
-        mass=interp(deck.mass_per_length), ea=ea, ga=SHEAR_FACTOR * ea, gj=harmonic(rep.gj),
-        ei_flap=interp(deck.flap_stiffness), ei_edge=interp(deck.edge_stiffness),
-        i_flap=adj * interp(rep.flap_inertia), i_edge=adj * interp(rep.edge_inertia),
-        damping_flap_s=2 * zeta_f / (2 * np.pi * flap_hz), damping_edge_s=2 * zeta_e / (2 * np.pi * edge_hz))
+    ea = m.harmonic(rep.ea)
+    K = _diag_stiffness(ea, SHEAR_FACTOR * ea, m.harmonic(rep.gj), m.arithmetic(deck.flap_stiffness),
+                        m.arithmetic(deck.edge_stiffness))
+    df, de, dt = _modal_damping(deck, flap_hz, edge_hz)
+    return BladeBeamSections(x, np.interp(x, xs, deck.structural_twist_rad), m.arithmetic(deck.mass_per_length), K,
+                             _diag_inertia(adj * m.arithmetic(rep.flap_inertia), adj * m.arithmetic(rep.edge_inertia)),
+                             df, de, dt, "report", ("EA, GJ and the rotary inertias from the NREL report's Table 2-1; "
+                                                    f"GA = {SHEAR_FACTOR:g} EA",))
+
+
+def _from_elastodyn(turbine, x, flap_hz, edge_hz) -> BladeBeamSections:
+    deck = turbine.deck.blades[0]
+    xs = deck.span_fraction * turbine.blade_length_m
+    m = _Means(x, xs)
+    d = ELASTODYN_DEFAULTS
+    ei_f = m.arithmetic(deck.flap_stiffness)
+    ea = m.harmonic(d["ea_over_ei_flap_per_m2"] * deck.flap_stiffness)
+    K = _diag_stiffness(ea, d["ga_over_ea"] * ea, m.harmonic(d["gj_over_ei_flap"] * deck.flap_stiffness), ei_f,
+                        m.arithmetic(deck.edge_stiffness))
+    zero = np.zeros(x.size - 1)
+    df, de, dt = _modal_damping(deck, flap_hz, edge_hz)
+    note = (f"sections from the ElastoDyn blade alone; defaults for what it lacks (multibody_model/sections.py "
+            f"ELASTODYN_DEFAULTS): EA = {d['ea_over_ei_flap_per_m2']:g}/m^2 x EI_flap, GJ = {d['gj_over_ei_flap']:g} "
+            f"EI_flap (the NREL 5 MW's median ratios), GA = {d['ga_over_ea']:g} EA, no rotary inertia")
+    print(f"ccatmd: warning: {note}", file=sys.stderr)
+    return BladeBeamSections(x, np.interp(x, xs, deck.structural_twist_rad), m.arithmetic(deck.mass_per_length), K,
+                             _diag_inertia(zero, zero), df, de, dt, "elastodyn", (note,))
+
+
+def _from_beamdyn(turbine, x, bd) -> BladeBeamSections:
+    L = turbine.blade_length_m
+    xs = bd.eta * L
+    m = _Means(x, xs)
+    Ke = beamdyn_to_exudyn(bd.stiffness)                       # (n_st, 6, 6)
+    n = x.size - 1
+    K = np.zeros((n, 6, 6))
+    harmonic = {0, 1, 2, 3}                                     # EA, GA, GJ: in series
+    for i in range(6):
+        for j in range(6):
+            if i == j and i in harmonic:
+                K[:, i, j] = m.harmonic(Ke[:, i, j])
+            elif np.any(Ke[:, i, j] != 0):
+                K[:, i, j] = m.arithmetic(Ke[:, i, j])
+    M = bd.mass
+    mass = M[:, 0, 0]
+    J_l = M[:, 3:, 3:]                                          # about x_l, y_l, z_l
+    J_e = np.einsum("ij,njk,lk->nil", _R, J_l, _R)              # a tensor: R J R^T
+    J = np.stack([np.stack([m.arithmetic(J_e[:, i, j]) for j in range(3)], axis=1) for i in range(3)], axis=1)
+    x_cm, y_cm = M[:, 1, 5] / mass, -M[:, 0, 5] / mass
+    notes = [f"sections from the BeamDyn deck {bd.path.name} (6 x 6 stiffness, couplings kept"
+             f"{'' if np.any(np.abs(Ke - np.einsum('nii->ni', Ke)[:, :, None] * np.eye(6)) > 0) else '; it has none'})"]
+    off = float(np.max(np.hypot(x_cm, y_cm)))
+    if off > 0:
+        notes.append(f"mass-centre offsets dropped (Exudyn's beam section has none): up to {off:.3f} m")
+    if not bd.straight:
+        notes.append(f"the reference axis' pre-bend / sweep (up to {np.max(np.abs(bd.key_points[:, :2])):.2f} m) "
+                     f"is not modelled: the beam is straight along the pitch axis")
+    if abs(bd.length_m - L) > 1e-3 * L:
+        notes.append(f"the BeamDyn axis is {bd.length_m:.2f} m long, the ElastoDyn blade {L:.2f} m: stations at eta x {L:.2f} m")
+    # the deck's mu per strain (BeamDyn order): bending about x_l (edgewise) mu4, about y_l (flapwise) mu5, torsion mu6
+    mu = bd.mu
+    return BladeBeamSections(x, bd.twist_at(x / L), m.arithmetic(mass), K, J, float(mu[4]), float(mu[3]), float(mu[5]),
+                             "beamdyn", tuple(notes))
+
+
+def blade_beam_sections(turbine, n_elements: int, flap_hz: float, edge_hz: float, extra_nodes_m=(),
+                        source: str = "auto") -> BladeBeamSections:
+    """Uniform elements, plus nodes at extra_nodes_m (e.g. the damper at x0) if not on the grid.
+    source: 'auto' (BeamDyn if the turbine has one, else the report's table if it fits the deck,
+    else ElastoDyn with defaults) or one of them by name."""
+    if source not in SECTION_SOURCES:
+        raise ModelInputError(f"sections = {source!r} is not one of {', '.join(SECTION_SOURCES)}")
+    x = _grid(turbine.blade_length_m, n_elements, extra_nodes_m)
+    bd = getattr(turbine, "beamdyn", None)
+    deck = turbine.deck.blades[0]
+    if source == "auto":
+        source = "beamdyn" if bd is not None else ("report" if _report_matches(deck) else "elastodyn")
+    if source == "beamdyn":
+        if bd is None:
+            raise ModelInputError("sections = 'beamdyn' needs a BeamDyn deck (--beamdyn FILE)")
+        return _from_beamdyn(turbine, x, bd)
+    if source == "report":
+        if not _report_matches(deck):
+            raise ModelInputError("sections = 'report': the NREL report's Table 2-1 does not match this deck's stations")
+        return _from_report(turbine, x, flap_hz, edge_hz)
+    return _from_elastodyn(turbine, x, flap_hz, edge_hz)

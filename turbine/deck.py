@@ -44,9 +44,22 @@ class _Deck:
             if m:
                 self._labels.setdefault(m.group(2).lower(), (m.group(1), i))
 
+    def _key(self, label: str) -> str:
+        """The label as this deck spells it: 'BldFile(1)' is also found as 'BldFile1' (the IEA
+        15 MW decks and newer OpenFAST versions drop the parentheses)."""
+        k = label.lower()
+        if k not in self._labels:
+            m = re.fullmatch(r"(.+)\((\d+)\)", k)
+            if m and m.group(1) + m.group(2) in self._labels:
+                return m.group(1) + m.group(2)
+        return k
+
+    def has(self, label: str) -> bool:
+        return self._key(label) in self._labels
+
     def raw(self, label: str) -> str:
         try:
-            return self._labels[label.lower()][0]
+            return self._labels[self._key(label)][0]
         except KeyError:
             raise DeckError(self.path, label, "missing") from None
 
@@ -75,7 +88,7 @@ class _Deck:
 
     def line_of(self, label: str) -> int:
         self.raw(label)
-        return self._labels[label.lower()][1]
+        return self._labels[self._key(label)][1]
 
     def table(self, first_column: str, n_rows: int, start: int = 0, units_line: bool = True
               ) -> dict[str, np.ndarray]:
@@ -264,7 +277,7 @@ def find_elastodyn_main(path) -> Path:
             head = f.read_text(errors="replace")[:4000]
         except OSError:
             continue
-        if "ELASTODYN" in head.upper() and re.search(r"\bBldFile\(1\)", head + f.read_text(errors="replace")):
+        if "ELASTODYN" in head.upper() and re.search(r"\bBldFile\(?1\)?\s", head + f.read_text(errors="replace")):
             found.append(f)
     if len(found) != 1:
         raise DeckError(p, "--turbine", f"holds {len(found)} ElastoDyn main files, need exactly one"

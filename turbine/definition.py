@@ -10,6 +10,7 @@ import numpy as np
 
 from .blade import BladeModalProperties, BladeSections, blade_modal_properties, blade_sections
 from .constants import NREL_TOWER_FA_HZ, NREL_TOWER_SS_HZ
+from .beamdyn import find_beamdyn_main, read_beamdyn
 from .deck import ElastoDynMain, find_elastodyn_main, read_elastodyn_main
 from .errors import DeckError
 from .modeshapes import mode_shapes
@@ -31,6 +32,7 @@ class Turbine:
     blade: BladeModalProperties
     nacelle: NacelleTower
     mode_shape_source: str
+    beamdyn: object | None = None     # turbine.beamdyn.BeamDynBlade, when the turbine has one
 
     @property
     def blade_length_m(self) -> float:
@@ -47,14 +49,22 @@ class Turbine:
 
 def load_turbine(path=None, mode_shape_source: str = "paper",
                  tower_ss_hz: float = NREL_TOWER_SS_HZ,
-                 tower_fa_hz: float = NREL_TOWER_FA_HZ) -> Turbine:
-    """Read a deck (an ElastoDyn main file or a folder holding one; default the packaged NREL 5 MW)."""
+                 tower_fa_hz: float = NREL_TOWER_FA_HZ, beamdyn=None) -> Turbine:
+    """Read a deck (an ElastoDyn main file or a folder holding one; default the packaged NREL 5 MW).
+    beamdyn: a BeamDyn main file for the blade's sections; default: one beside the ElastoDyn main
+    file, if there is one (the packaged NREL 5 MW keeps its BeamDyn deck apart, in beamdyn/, so
+    its multibody blade has the ElastoDyn masses the reduced model uses; pass it to use it)."""
     main = find_elastodyn_main(path if path is not None else packaged_deck_dir())
-    return _load(str(Path(main).resolve()), mode_shape_source, tower_ss_hz, tower_fa_hz)
+    if beamdyn is None:
+        found = find_beamdyn_main(Path(main).parent)
+        beamdyn = str(found) if found is not None else ""
+    else:
+        beamdyn = str(Path(beamdyn).resolve())
+    return _load(str(Path(main).resolve()), mode_shape_source, tower_ss_hz, tower_fa_hz, beamdyn)
 
 
 @lru_cache(maxsize=16)
-def _load(main: str, mode_shape_source: str, tower_ss_hz: float, tower_fa_hz: float) -> Turbine:
+def _load(main: str, mode_shape_source: str, tower_ss_hz: float, tower_fa_hz: float, beamdyn: str = "") -> Turbine:
     deck = read_elastodyn_main(main)
     b0 = deck.blades[0]
     for k, b in enumerate(deck.blades[1:], start=2):
@@ -70,4 +80,5 @@ def _load(main: str, mode_shape_source: str, tower_ss_hz: float, tower_fa_hz: fl
     tw = deck.tower
     nac = nacelle_tower(tw, deck.tower_height_m, deck.hub_mass_kg, deck.nacelle_mass_kg, blade,
                         tower_ss_hz, tower_fa_hz, 0.5 * (tw.fa_damping_ratio + tw.ss_damping_ratio))
-    return Turbine(deck, sec, blade, nac, mode_shape_source)
+    bd = read_beamdyn(beamdyn) if beamdyn else None
+    return Turbine(deck, sec, blade, nac, mode_shape_source, bd)

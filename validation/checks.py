@@ -679,6 +679,6 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                                                               "this statistic (the full plan judges it)")
     passed = all(c.passed or c.indicative for c in checks)
     return dict(checks=checks, findings=findings, calibrations=calibrations, detuning=detuning, frequencies=freqs, campbell=campbell, metrics=metrics,
-                damping=damping,
+                damping=damping, multibody_sections=freqs["multibody"]["parked"].get("sections"),
                 runs=runs, loads=loads, passed=passed, wall_s=time.perf_counter() - t_start,
                 plan=asdict(plan), n_elements=mbo.n_elements, workers=max(workers, 1))

@@ -35,6 +35,9 @@ def _common(p: argparse.ArgumentParser, *, duration=False, seed=False):
     p.add_argument("--mode-shapes", default="paper", choices=("paper", "elastodyn"),
                    help="blade mode shapes: the paper's Eq. 49 (default) or the deck's polynomials")
     p.add_argument("--rpm", type=float, default=PAPER_ROTOR_SPEED_RPM, help="rotor speed [rpm]")
+    p.add_argument("--beamdyn", default=None, metavar="FILE",
+                   help="BeamDyn main file for the multibody blade's sections (default: one beside the ElastoDyn "
+                        "main file, if any)")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     if duration:
         p.add_argument("--duration", type=float, default=600.0, help="simulated time [s]")
@@ -45,15 +48,18 @@ def _common(p: argparse.ArgumentParser, *, duration=False, seed=False):
 
 def _turbine(args):
     from turbine import load_turbine
-    return load_turbine(args.turbine, mode_shape_source=args.mode_shapes)
+    bd = getattr(args, "beamdyn", None)
+    if bd is not None and not Path(bd).is_file():
+        raise ModelInputError(f"--beamdyn {bd}: no such file")
+    return load_turbine(args.turbine, mode_shape_source=args.mode_shapes, beamdyn=bd)
 
 
 def _mb_options(args, progress: bool = False):
     from multibody_model import MultibodyOptions
     n_el = getattr(args, "elements", None)
     n_el = MultibodyOptions.n_elements if n_el is None else int(check_range("--elements", n_el, 4, 400))
-    return MultibodyOptions(n_elements=n_el,
-                            cable=getattr(args, "mb_cable", "steel"), progress=progress)
+    return MultibodyOptions(n_elements=n_el, cable=getattr(args, "mb_cable", "steel"),
+                            sections=getattr(args, "sections", "auto"), progress=progress)
 
 
 def _seed(args) -> int:
@@ -356,6 +362,9 @@ def _mb_args(p):
                    help="multibody: beam elements per blade (default 24: the frequency-converged count)")
     p.add_argument("--mb-cable", default="steel", choices=("steel", "constant_tension"),
                    help="multibody cable: elastic steel (default) or an ideal constant-tension tensioner")
+    p.add_argument("--sections", default="auto", choices=("auto", "beamdyn", "report", "elastodyn"),
+                   help="multibody blade sections: auto = the BeamDyn deck if any, else the NREL report's Table 2-1 "
+                        "if it fits the deck, else ElastoDyn with stated defaults")
 
 
 # --- validate / paper / view ------------------------------------------------------------
@@ -417,6 +426,7 @@ def _cmd_validate(args) -> tuple[int, dict]:
                            for f in v["findings"]],
               "frequencies": v["frequencies"], "campbell": v["campbell"], "quick": bool(args.quick),
               "plan": v["plan"], "seed": plan.seed, "n_elements": v["n_elements"], "wall_s": v["wall_s"],
+              "multibody_sections": v.get("multibody_sections"),
               "report": str(out_dir / "report.md"), "rrd": str(rrd), "parquet": str(rrd.with_suffix(".parquet"))}
     return (EXIT_OK if v["passed"] else EXIT_CHECK_FAILED), result
 
@@ -663,7 +673,7 @@ def _build_parser() -> argparse.ArgumentParser:
     va = sub.add_parser("validate", help="cross-check the reduced model against the multibody model")
     _common(va, seed=True)
     _mb_args(va)
-    va.add_argument("--quick", action="store_true", help="60 s runs of none / tmd / ccatmd200 (about 30 s on two cores)")
+    va.add_argument("--quick", action="store_true", help="60 s runs of none / tmd / ccatmd200, one-way and two-way (about 50 s on two cores)")
     va.add_argument("--duration", type=float, default=None, help="simulated time per run [s] (default 600, quick 60)")
     va.add_argument("--out", default="ccatmd-validate", metavar="DIR", help="folder for report.md, validate.rrd, figures")
     va.add_argument("--quiet", action="store_true", help="no progress on stderr")

@@ -128,6 +128,9 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
            f"Wall time {v['wall_s']:.0f} s.", ""]
     if recording:
         out += [f"Recording: `{recording}` (open with `ccatmd view {recording}`).", ""]
+    sec = v.get("multibody_sections")
+    if sec:
+        out += [f"Multibody blade sections: **{sec['source']}** — " + "; ".join(sec["notes"]) + ".", ""]
     out += ["## Findings", ""]
     for f in v["findings"]:
         out.append(f"- **{f['name']}**: {f['text']}")
