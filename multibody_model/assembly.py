@@ -171,7 +171,7 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
     w0 = np.array([-omega0_rad_s, 0.0, 0.0])
     nh = mbs.AddNode(ei.NodeRigidBodyRxyz(referenceCoordinates=[0.0] * 6,
                                           initialVelocities=[0, 0, 0, *w0]))
-    j_hub = turbine.deck.hub_inertia_kg_m2 if hasattr(turbine.deck, "hub_inertia_kg_m2") else 115926.0
+    j_hub = max(turbine.deck.hub_inertia_kg_m2, 1.0)   # HubIner (the drive is prescribed: it only needs to be > 0)
     hub = mbs.AddObject(ei.ObjectRigidBody(nodeNumber=nh, mass=nac.mass_kg,
                                            inertia=[j_hub, j_hub, j_hub, 0, 0, 0]))
     mh = [mbs.AddMarker(ei.MarkerNodeCoordinate(nodeNumber=nh, coordinate=k)) for k in range(6)]

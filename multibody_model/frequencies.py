@@ -172,9 +172,11 @@ def natural_frequencies(turbine, rpm: float, options: MultibodyOptions | None = 
     comps = lambda q: (q.mean(axis=0), q[0] - 0.5 * (q[1] + q[2]), q[1] - q[2])
     qin = np.array([res.dof(f"q{i}_in") for i in (1, 2, 3)])[:, sl]
     qout = np.array([res.dof(f"q{i}_out") for i in (1, 2, 3)])[:, sl]
-    b = turbine.blade
-    f_in0 = math.sqrt(b.ke_in / b.m2_in) / (2 * math.pi)
-    f_out0 = math.sqrt(b.ke_out / b.m2_out) / (2 * math.pi)
+    # the bands are centred on this model's own parked blade modes (a deck's assumed mode shapes
+    # can put the reduced model's Rayleigh frequencies far off for another blade)
+    parked = parked_modes(turbine, opt)
+    f_in0 = float(np.mean(sorted(m["frequency_hz"] for m in parked if m["group"] == "blade_in_plane")[:3]))
+    f_out0 = float(np.mean(sorted(m["frequency_hz"] for m in parked if m["group"] == "blade_out_of_plane")[:3]))
     out = {"method": "free decay after a tip pulse (no gravity, no wind), collective and cyclic "
                      "components fitted with a damped sinusoid", "n_elements": opt.n_elements,
            "decay_s": decay_s, "sections": res.meta["sections"]}

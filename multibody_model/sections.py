@@ -50,8 +50,9 @@ ELASTODYN_DEFAULTS = {
 """What an ElastoDyn blade file lacks, when no BeamDyn deck or report table gives it: EA and GJ
 in proportion to the flapwise stiffness, at the median ratios of the NREL 5 MW (report Table
 2-1 over the ElastoDyn FlpStff: EA/EI_flap 0.54-20.8, median 1.72 m^-2; GJ/EI_flap 0.12-1.12,
-median 0.18); GA = 10 EA (shear rigid); no rotary inertia (Euler-Bernoulli, like the reduced
-model). A blade of other proportions should bring a BeamDyn deck."""
+median 0.18); GA = 10 EA (shear rigid); rotary inertia per length as of a homogeneous section,
+m EI / EA about each bending axis (negligible for the first modes: Euler-Bernoulli, like the
+reduced model). A blade of other proportions should bring a BeamDyn deck."""
 
 SECTION_SOURCES = ("auto", "beamdyn", "report", "elastodyn")
 
@@ -186,14 +187,15 @@ def _from_elastodyn(turbine, x, flap_hz, edge_hz) -> BladeBeamSections:
     ea = m.harmonic(d["ea_over_ei_flap_per_m2"] * deck.flap_stiffness)
     K = _diag_stiffness(ea, d["ga_over_ea"] * ea, m.harmonic(d["gj_over_ei_flap"] * deck.flap_stiffness), ei_f,
                         m.arithmetic(deck.edge_stiffness))
-    zero = np.zeros(x.size - 1)
+    mass = m.arithmetic(deck.mass_per_length)
     df, de, dt = _modal_damping(deck, flap_hz, edge_hz)
     note = (f"sections from the ElastoDyn blade alone; defaults for what it lacks (multibody_model/sections.py "
             f"ELASTODYN_DEFAULTS): EA = {d['ea_over_ei_flap_per_m2']:g}/m^2 x EI_flap, GJ = {d['gj_over_ei_flap']:g} "
-            f"EI_flap (the NREL 5 MW's median ratios), GA = {d['ga_over_ea']:g} EA, no rotary inertia")
+            f"EI_flap (the NREL 5 MW's median ratios), GA = {d['ga_over_ea']:g} EA, rotary inertia m EI/EA")
     print(f"ccatmd: warning: {note}", file=sys.stderr)
-    return BladeBeamSections(x, np.interp(x, xs, deck.structural_twist_rad), m.arithmetic(deck.mass_per_length), K,
-                             _diag_inertia(zero, zero), df, de, dt, "elastodyn", (note,))
+    return BladeBeamSections(x, np.interp(x, xs, deck.structural_twist_rad), mass, K,
+                             _diag_inertia(mass * K[:, 4, 4] / ea, mass * K[:, 5, 5] / ea), df, de, dt, "elastodyn",
+                             (note,))
 
 
 def _from_beamdyn(turbine, x, bd) -> BladeBeamSections:

@@ -188,6 +188,7 @@ class ElastoDynMain:
     rotor_speed_rpm: float
     blades: tuple[ElastoDynBlade, ...]
     tower: ElastoDynTower
+    hub_inertia_kg_m2: float = 0.0
 
 
 def _resolve(deck: _Deck, label: str) -> Path:
@@ -261,6 +262,7 @@ def read_elastodyn_main(path) -> ElastoDynMain:
         twr2shft_m=d.float("Twr2Shft"), hub_mass_kg=d.float("HubMass", lo=0),
         nacelle_mass_kg=d.float("NacMass", lo=0), rotor_speed_rpm=d.float("RotSpeed"),
         blades=blades, tower=read_elastodyn_tower(_resolve(d, "TwrFile")),
+        hub_inertia_kg_m2=d.float("HubIner", lo=0),
     )
 
 

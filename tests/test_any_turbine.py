@@ -1,0 +1,144 @@
+"""Any OpenFAST turbine (issue 14): the deck reader's spellings, the multibody blade sections from
+a BeamDyn deck / the report's table / ElastoDyn with stated defaults, and a uniform blade written
+by the test against the classical cantilever and an independent beam FE."""
+import math
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from beam_fe import blade_frequencies
+from deck_writer import write_uniform_deck
+from multibody_model import MultibodyOptions
+from multibody_model.frequencies import natural_frequencies as mb_frequencies
+from multibody_model.sections import ELASTODYN_DEFAULTS, beamdyn_to_exudyn, blade_beam_sections
+from turbine import load_turbine
+from turbine.deck import read_elastodyn_main
+from turbine.errors import DeckError, ModelInputError
+
+ROOT = Path(__file__).resolve().parents[1]
+NREL_BEAMDYN = ROOT / "turbine" / "data" / "nrel5mw" / "beamdyn" / "NRELOffshrBsline5MW_BeamDyn.dat"
+L, HUB, MASS, EI_FLAP, EI_EDGE = 60.0, 1.5, 300.0, 2e9, 6e9
+BETA1 = 1.8751040687          # first root of cos b cosh b = -1
+
+
+def _cantilever_hz(ei):
+    return BETA1**2 / (2 * math.pi) * math.sqrt(ei / (MASS * L**4))
+
+
+@pytest.fixture(scope="module")
+def uniform(tmp_path_factory):
+    main = write_uniform_deck(tmp_path_factory.mktemp("uniform"), length_m=L, hub_radius_m=HUB, mass_kg_m=MASS,
+                              ei_flap=EI_FLAP, ei_edge=EI_EDGE)
+    return load_turbine(main, mode_shape_source="elastodyn")
+
+
+def test_labels_without_parentheses(tmp_path):
+    """The IEA 15 MW main file spells BldFile1, BldFlDmp1: read as BldFile(1), BldFlDmp(1)."""
+    main = write_uniform_deck(tmp_path)
+    text = main.read_text().replace("BldFile(1)", "BldFile1").replace("BldFile(2)", "BldFile2").replace(
+        "BldFile(3)", "BldFile3")
+    main.write_text(text)
+    blade = tmp_path / "blade.dat"
+    blade.write_text(blade.read_text().replace("BldFlDmp(1)", "BldFlDmp1"))
+    d = read_elastodyn_main(main)
+    assert d.blades[0].flap_damping_ratio == pytest.approx(0.005)
+    main.write_text(text.replace('"blade.dat"    BldFile3', '"nowhere.dat"    BldFile3'))
+    with pytest.raises(DeckError, match="BldFile"):
+        read_elastodyn_main(main)
+
+
+def test_elastodyn_only_sections_warn_and_name_their_defaults(uniform, capsys):
+    s = blade_beam_sections(uniform, 24, 0.4, 0.7)
+    err = capsys.readouterr().err
+    assert s.source == "elastodyn" and "warning" in err and "EA = 1.72" in err and "GJ = 0.18" in err
+    assert s.ea == pytest.approx(ELASTODYN_DEFAULTS["ea_over_ei_flap_per_m2"] * EI_FLAP)
+    assert s.ei_flap == pytest.approx(EI_FLAP) and s.ei_edge == pytest.approx(EI_EDGE)
+    with pytest.raises(ModelInputError, match="report"):
+        blade_beam_sections(uniform, 24, 0.4, 0.7, source="report")
+    with pytest.raises(ModelInputError, match="beamdyn"):
+        blade_beam_sections(uniform, 24, 0.4, 0.7, source="beamdyn")
+
+
+def test_uniform_blade_parked_is_the_classical_cantilever(uniform):
+    """Multibody, ElastoDyn-only path (very heavy nacelle: the rotor held nearly clamped): the
+    first flap and edge frequencies within 1 % of 1.8751^2 / (2 pi) sqrt(EI / (m L^4))."""
+    f = mb_frequencies(uniform, 0.0, MultibodyOptions())
+    assert f["sections"]["source"] == "elastodyn"
+    assert f["blade_out_of_plane_hz"] == pytest.approx(_cantilever_hz(EI_FLAP), rel=0.01)
+    assert f["blade_in_plane_hz"] == pytest.approx(_cantilever_hz(EI_EDGE), rel=0.01)
+
+
+def test_uniform_blade_rotating_matches_an_independent_fe(uniform):
+    """At 12.1 rpm (Omega / omega_flap = 0.5: +14 % centrifugal stiffening of the flap mode): the
+    multibody's free decay within 1 % of a Hermite beam FE of the rotating cantilever (tests/
+    beam_fe.py, the same hub radius), flap and edge; the reduced model with the deck's shapes
+    (the exact shape's polynomial fit) within 1 % too."""
+    from reduced_model import natural_frequencies, system_for
+    from turbine.case import Case
+    from turbine.devices import make_devices
+    om = 12.1 * math.pi / 30
+    fe, kind = blade_frequencies(np.array([0.0, L]), np.full(2, MASS), np.full(2, EI_EDGE), np.full(2, EI_FLAP),
+                                 np.zeros(2), omega=om, hub_radius=HUB)
+    f_flap = next(x for x, k in zip(fe, kind) if k == "out")
+    f_edge = next(x for x, k in zip(fe, kind) if k == "in")
+    assert f_flap > 1.1 * _cantilever_hz(EI_FLAP)
+    mb = mb_frequencies(uniform, 12.1, MultibodyOptions())
+    assert mb["blade_out_of_plane_hz"] == pytest.approx(f_flap, rel=0.01)
+    assert mb["blade_in_plane_hz"] == pytest.approx(f_edge, rel=0.01)
+    red = natural_frequencies(system_for(Case(uniform, make_devices("none", uniform), rpm=12.1)))
+    assert red["blade_out_of_plane_hz"] == pytest.approx(f_flap, rel=0.01)
+    assert red["blade_in_plane_hz"] == pytest.approx(f_edge, rel=0.01)
+
+
+def test_nrel_beamdyn_deck_is_the_report_blade_but_for_mass_and_shear(nrel):
+    """The NREL 5 MW's BeamDyn deck (OpenFAST v5.0.0 example): bending, EA, GJ and twist equal to
+    ElastoDyn + Table 2-1 station by station after the element means; its masses are the
+    unscaled BMassDen (no AdjBlMs) and its shear stiffness 0.1 EA (the report gives none)."""
+    tb = load_turbine(beamdyn=NREL_BEAMDYN)
+    rep = blade_beam_sections(nrel, 24, 0.68, 1.09)
+    bd = blade_beam_sections(tb, 24, 0.68, 1.09)
+    assert rep.source == "report" and bd.source == "beamdyn" and not bd.coupled
+    for k in ("ea", "gj", "ei_flap", "ei_edge"):
+        assert np.allclose(getattr(bd, k), getattr(rep, k), rtol=1e-9), k
+    assert np.allclose(bd.twist_nodes_rad, rep.twist_nodes_rad, atol=1e-9)
+    adj = nrel.deck.blades[0].adj_mass
+    assert np.allclose(bd.mass * adj, rep.mass, rtol=1e-9)
+    assert np.allclose(bd.inertia * adj, rep.inertia, rtol=1e-9)
+    assert np.allclose(bd.stiffness[:, 1, 1], 0.1 * bd.ea, rtol=1e-9)
+
+
+@pytest.mark.parametrize("rpm", [0.0, 12.1])
+def test_nrel_beamdyn_and_report_multibody_agree(nrel, rpm):
+    """Built from the BeamDyn deck with the deck's two differences made equal (mass x AdjBlMs,
+    GA = 10 EA), the multibody's first flap and edge frequencies are those of the ElastoDyn +
+    Table 2-1 build within 0.5 % (issue 14), parked and at 12.1 rpm; the raw deck's own shear
+    (0.1 EA) and mass move them by -0.5 / +1.2 % (parked, measured: stated in the README)."""
+    tb = load_turbine(beamdyn=NREL_BEAMDYN)
+    d = tb.beamdyn
+    K = d.stiffness.copy()
+    K[:, 0, 0] = K[:, 1, 1] = 10.0 * K[:, 2, 2]
+    same = replace(tb, beamdyn=replace(d, mass=d.mass * nrel.deck.blades[0].adj_mass, stiffness=K))
+    a = mb_frequencies(nrel, rpm, MultibodyOptions(sections="report"))
+    b = mb_frequencies(same, rpm, MultibodyOptions(sections="beamdyn"))
+    assert b["sections"]["source"] == "beamdyn"
+    for k in ("blade_in_plane_hz", "blade_out_of_plane_hz"):
+        assert b[k] == pytest.approx(a[k], rel=0.005), k
+
+
+def test_beamdyn_mapping_keeps_a_physical_offset_on_its_side():
+    """The mirror mapping (sections.py: x = z_l, y = -y_l, z = -x_l, curvatures as pseudovectors) is
+    a change of frame, not of the section: a physical strain state (axial strain with flapwise
+    curvature, which a tension-centre offset couples) stores the same energy in both frames, and
+    the matrix keeps its eigenvalues."""
+    EA, EIf, EIe, d = 1e9, 2e8, 6e8, 0.3
+    K = np.diag([1e8, 1e8, EA, EIe, EIf, 5e7])
+    K[2, 4] = K[4, 2] = -EA * d
+    Ke = beamdyn_to_exudyn(K)
+    # a strain state in BeamDyn components: axial 1e-4, curvature about y_l 1e-3 (flapwise)
+    eps_bd = np.array([0, 0, 1e-4, 0, 1e-3, 0])
+    # the same physical state in this model's frame: x = z_l, y = -y_l, z = -x_l (curvatures x -1)
+    eps_e = np.array([1e-4, 0, 0, 0, -(-1e-3), 0])
+    assert eps_bd @ K @ eps_bd == pytest.approx(eps_e @ Ke @ eps_e, rel=1e-12)
+    assert np.allclose(np.sort(np.linalg.eigvalsh(Ke)), np.sort(np.linalg.eigvalsh(K)))
