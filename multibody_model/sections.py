@@ -1,8 +1,9 @@
 """Beam section data for the Exudyn blades, from one of three sources, in this order:
 
-1. ``beamdyn``: the turbine's BeamDyn blade (turbine/beamdyn.py): the full 6 x 6 stiffness
-   (couplings kept), mass, inertias, twist and the stiffness-proportional damping mu of the deck;
-   the mass-centre offsets are dropped (Exudyn's beam section has none: the largest is stated);
+1. ``beamdyn``: the turbine's BeamDyn blade (turbine/beamdyn.py): the 6 x 6 stiffness, mass,
+   inertias, twist and the stiffness-proportional damping mu of the deck; Exudyn's beam takes a
+   diagonal section only, so couplings are condensed, turned into the twist or dropped, and the
+   mass-centre offsets dropped, each with its largest size stated (diagonal_section);
 2. ``report``: the ElastoDyn blade plus the NREL report's Table 2-1 (EA, GJ, rotary inertias),
    when the deck's stations are that table's (the NREL 5 MW);
 3. ``elastodyn``: the ElastoDyn blade plus the stated defaults of ELASTODYN_DEFAULTS for what it
@@ -36,7 +37,7 @@ from turbine.errors import ModelInputError
 from turbine.report_table import read_report_blade_table
 
 __all__ = ["BladeBeamSections", "blade_beam_sections", "SHEAR_FACTOR", "ELASTODYN_DEFAULTS", "SECTION_SOURCES",
-           "beamdyn_to_exudyn"]
+           "beamdyn_to_exudyn", "diagonal_section"]
 
 SHEAR_FACTOR = 10.0
 """GA = 10 EA where no deck gives the shear stiffness: shear negligible (the reduced model is
@@ -198,28 +199,65 @@ def _from_elastodyn(turbine, x, flap_hz, edge_hz) -> BladeBeamSections:
                              (note,))
 
 
+def diagonal_section(Ke: np.ndarray) -> tuple[np.ndarray, float, dict]:
+    """Exudyn 1.13's geometrically exact beam takes a diagonal section stiffness only (measured:
+    any off-diagonal entry is refused). A coupled section (this model's frame, order of Exudyn)
+    is brought to the nearest diagonal one that keeps what the bending modes see:
+    1. the axial strain condensed out of the bending and torsion terms (no net axial force in
+       bending: the stiffness about the tension centre, K - k k^T / EA);
+    2. the bending block turned to its principal axes (the angle is added to the node's twist);
+    3. what remains off the diagonal (shear with torsion or bending: the shear-centre offsets)
+       dropped.
+    Returns (diagonal (6,), principal angle [rad] about local x, {what: largest relative size})."""
+    K = np.array(Ke, dtype=float)
+    K = 0.5 * (K + K.T)
+    size = lambda i, j: abs(K[i, j]) / np.sqrt(K[i, i] * K[j, j])
+    info = {"axial-bending/torsion": max(size(0, j) for j in (3, 4, 5)),
+            "bending-bending": size(4, 5),
+            "shear couplings": max(size(i, j) for i in (1, 2) for j in range(6) if j != i)}
+    ea = K[0, 0]
+    S = K[3:, 3:] - np.outer(K[3:, 0], K[0, 3:]) / ea       # torsion, bending y, bending z
+    # principal axes of the bending block [[EIy, Kyz], [Kyz, EIz]] (rotation about x by theta)
+    # the rotation nearest zero (|theta| <= 45 deg), so flap stays flap where EIy ~ EIz
+    theta = 0.5 * np.arctan(2 * S[1, 2] / (S[1, 1] - S[2, 2])) if S[1, 1] != S[2, 2] else 0.0
+    c, s_ = np.cos(theta), np.sin(theta)
+    Rb = np.array([[c, s_], [-s_, c]])
+    B = Rb @ S[1:, 1:] @ Rb.T
+    d = np.array([ea, K[1, 1], K[2, 2], S[0, 0], B[0, 0], B[1, 1]])
+    return d, float(theta), info
+
+
 def _from_beamdyn(turbine, x, bd) -> BladeBeamSections:
     L = turbine.blade_length_m
     xs = bd.eta * L
     m = _Means(x, xs)
     Ke = beamdyn_to_exudyn(bd.stiffness)                       # (n_st, 6, 6)
+    diag = np.zeros((xs.size, 6))
+    theta = np.zeros(xs.size)
+    worst = {}
+    for k in range(xs.size):
+        diag[k], theta[k], info = diagonal_section(Ke[k])
+        for what, v in info.items():
+            worst[what] = max(worst.get(what, 0.0), v)
     n = x.size - 1
     K = np.zeros((n, 6, 6))
-    harmonic = {0, 1, 2, 3}                                     # EA, GA, GJ: in series
-    for i in range(6):
-        for j in range(6):
-            if i == j and i in harmonic:
-                K[:, i, j] = m.harmonic(Ke[:, i, j])
-            elif np.any(Ke[:, i, j] != 0):
-                K[:, i, j] = m.arithmetic(Ke[:, i, j])
+    for i in range(6):                                          # EA, GA, GJ in series: harmonic
+        K[:, i, i] = m.harmonic(diag[:, i]) if i < 4 else m.arithmetic(diag[:, i])
     M = bd.mass
     mass = M[:, 0, 0]
     J_l = M[:, 3:, 3:]                                          # about x_l, y_l, z_l
     J_e = np.einsum("ij,njk,lk->nil", _R, J_l, _R)              # a tensor: R J R^T
     J = np.stack([np.stack([m.arithmetic(J_e[:, i, j]) for j in range(3)], axis=1) for i in range(3)], axis=1)
     x_cm, y_cm = M[:, 1, 5] / mass, -M[:, 0, 5] / mass
-    notes = [f"sections from the BeamDyn deck {bd.path.name} (6 x 6 stiffness, couplings kept"
-             f"{'' if np.any(np.abs(Ke - np.einsum('nii->ni', Ke)[:, :, None] * np.eye(6)) > 0) else '; it has none'})"]
+    notes = [f"sections from the BeamDyn deck {bd.path.name}"]
+    if max(worst.values()) > 0:
+        notes.append("couplings (largest |K_ij| / sqrt(K_ii K_jj)): axial with bending/torsion "
+                     f"{worst['axial-bending/torsion']:.3f} condensed (stiffness about the tension centre), "
+                     f"bending-bending {worst['bending-bending']:.3f} by turning to the principal axes (up to "
+                     f"{np.degrees(np.max(np.abs(theta))):.1f} deg added to the twist), shear with the rest "
+                     f"{worst['shear couplings']:.3f} dropped: Exudyn 1.13's beam takes a diagonal section only")
+    else:
+        notes.append("it has no couplings")
     off = float(np.max(np.hypot(x_cm, y_cm)))
     if off > 0:
         notes.append(f"mass-centre offsets dropped (Exudyn's beam section has none): up to {off:.3f} m")
@@ -230,7 +268,8 @@ def _from_beamdyn(turbine, x, bd) -> BladeBeamSections:
         notes.append(f"the BeamDyn axis is {bd.length_m:.2f} m long, the ElastoDyn blade {L:.2f} m: stations at eta x {L:.2f} m")
     # the deck's mu per strain (BeamDyn order): bending about x_l (edgewise) mu4, about y_l (flapwise) mu5, torsion mu6
     mu = bd.mu
-    return BladeBeamSections(x, bd.twist_at(x / L), m.arithmetic(mass), K, J, float(mu[4]), float(mu[3]), float(mu[5]),
+    twist = bd.twist_at(x / L) + np.interp(x, xs, theta)
+    return BladeBeamSections(x, twist, m.arithmetic(mass), K, J, float(mu[4]), float(mu[3]), float(mu[5]),
                              "beamdyn", tuple(notes))
 
 

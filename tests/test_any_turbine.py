@@ -142,3 +142,78 @@ def test_beamdyn_mapping_keeps_a_physical_offset_on_its_side():
     eps_e = np.array([1e-4, 0, 0, 0, -(-1e-3), 0])
     assert eps_bd @ K @ eps_bd == pytest.approx(eps_e @ Ke @ eps_e, rel=1e-12)
     assert np.allclose(np.sort(np.linalg.eigvalsh(Ke)), np.sort(np.linalg.eigvalsh(K)))
+
+
+def test_iea15mw_is_packaged_with_its_operating_data():
+    """`--turbine iea15mw`: the packaged IEA 15 MW decks (ElastoDyn labels without parentheses,
+    AeroDyn's AirDens "default"), its operating data from turbine/data/iea15mw/operating.json with
+    sources, and what the file lacks derived from the deck and said so."""
+    tb = load_turbine("iea15mw")
+    op = tb.operating
+    assert tb.blade_length_m == pytest.approx(117.0) and tb.deck.precone_deg == -4.0
+    assert op.rated_rotor_speed_rpm == 7.56 and op.rated_power_w == 15e6
+    assert "tabular" in op.sources["rated_wind_m_s"] and "Rayleigh" in op.sources["tower_fore_aft_hz"]
+    assert op.hub_height_m == pytest.approx(tb.deck.tower_height_m + tb.deck.twr2shft_m)
+    assert tb.nacelle.target_fore_aft_hz == pytest.approx(op.tower_fore_aft_hz)
+    from turbine.loads import steady_pitch_deg
+    assert steady_pitch_deg(10.0, tb) == 0.0
+    p15, p20 = steady_pitch_deg(15.0, tb), steady_pitch_deg(20.0, tb)
+    assert 0 < p15 < p20          # the BEM pitch that holds rated power rises with the wind
+    from turbine.bem import steady_rotor
+    from turbine.loads import aero_for
+    assert steady_rotor(aero_for(tb), 15.0, 7.56, p15)["power_W"] == pytest.approx(15e6, rel=1e-3)
+
+
+def test_nrel_tower_rayleigh_is_near_the_report(nrel):
+    """The deck-derived tower frequency another turbine gets (turbine/operating.py) against the NREL
+    report's full-system FAST values it would replace: within 10 % (measured +7 / +9 %)."""
+    from turbine.constants import NREL_TOWER_FA_HZ, NREL_TOWER_SS_HZ
+    from turbine.operating import rayleigh_tower_hz
+    assert rayleigh_tower_hz(nrel.deck, "fa") == pytest.approx(NREL_TOWER_FA_HZ, rel=0.10)
+    assert rayleigh_tower_hz(nrel.deck, "ss") == pytest.approx(NREL_TOWER_SS_HZ, rel=0.10)
+
+
+def test_cli_commands_on_the_iea15mw(capsys, tmp_path):
+    import json
+    from validation.cli import main
+    assert main(["frequencies", "--turbine", "iea15mw", "--json"]) == 0
+    f = json.loads(capsys.readouterr().out)
+    assert f["rpm"] == 7.56 and f["turbine"].startswith("IEA") and "blade_in_plane_hz" not in f["references"]
+    assert main(["bem", "--turbine", "iea15mw", "--wind", "10", "--json"]) == 0
+    b = json.loads(capsys.readouterr().out)
+    assert b["rpm"] == 7.56 and 0.4 < b["cp"] < 0.6
+    assert main(["loads", "--turbine", "iea15mw", "--wind", "12", "--duration", "20", "--json"]) == 0
+    lo = json.loads(capsys.readouterr().out)
+    assert lo["out_of_plane_N"]["mean"] > 0
+    assert main(["frequencies", "--turbine", "nowhere-15mw"]) == 2
+
+
+def test_iea15mw_beamdyn_sections_say_what_they_condense():
+    tb = load_turbine("iea15mw", beamdyn=ROOT / "turbine/data/iea15mw/IEA-15-240-RWT/IEA-15-240-RWT_BeamDyn.dat")
+    s = blade_beam_sections(tb, 24, 0.5, 0.7)
+    text = " ".join(s.notes)
+    assert s.source == "beamdyn" and "condensed" in text and "pre-bend" in text and "mass-centre" in text
+    off = s.stiffness - np.einsum("nii->ni", s.stiffness)[:, :, None] * np.eye(6)
+    assert not np.any(off)            # Exudyn's beam takes a diagonal section only
+
+
+def test_diagonal_section_is_the_stiffness_about_the_tension_centre_and_principal_axes():
+    """A section whose tension centre sits at e off the reference axis (z) and whose principal
+    axes are turned by a: about the reference axis K = [[EA, EA e], [EA e, EI + EA e^2]] in
+    (axial, bending about y), the bending block rotated by a. The diagonal section gets back EI_1,
+    EI_2 about the tension centre and the angle a (closed form)."""
+    from multibody_model.sections import diagonal_section
+    EA, EI1, EI2, e, a = 5e9, 2e9, 8e9, 0.4, np.radians(12.0)
+    c, s_ = np.cos(a), np.sin(a)
+    R = np.array([[c, -s_], [s_, c]])
+    B = R @ np.diag([EI1, EI2]) @ R.T                     # principal values turned by a
+    K = np.diag([EA, 1e10, 1e10, 3e8, 0.0, 0.0])
+    K[4:, 4:] = B
+    # the tension centre at z = e: axial strain couples with curvature about y (moment arm e)
+    K[0, 4] = K[4, 0] = EA * e
+    K[4, 4] += EA * e**2
+    d, theta, info = diagonal_section(K)
+    assert d[0] == pytest.approx(EA) and d[3] == pytest.approx(3e8)
+    assert sorted(d[4:]) == pytest.approx(sorted([EI1, EI2]), rel=1e-9)
+    assert abs(theta) == pytest.approx(a, rel=1e-9)
+    assert info["axial-bending/torsion"] > 0 and info["bending-bending"] > 0

@@ -11,7 +11,11 @@ import numpy as np
 from .deck import Polar, _Deck, read_aerodyn_blade, read_polar
 from .errors import DeckError
 
-__all__ = ["RotorAero", "load_rotor_aero", "find_aerodyn_main"]
+__all__ = ["RotorAero", "load_rotor_aero", "find_aerodyn_main", "OPENFAST_DEFAULT_AIR_DENSITY"]
+
+OPENFAST_DEFAULT_AIR_DENSITY = 1.225
+"""[kg/m^3] AeroDyn's AirDens = "default" takes the glue code's value: the .fst template's
+AirDens 1.225 (OpenFAST docs, user/fast/input_file.rst, environmental conditions)."""
 
 
 @dataclass(frozen=True)
@@ -89,7 +93,8 @@ def load_rotor_aero(deck_root: Path, hub_radius_m: float, tip_radius_m: float) -
 @lru_cache(maxsize=8)
 def _load(main: str, root: str, hub_radius_m: float, tip_radius_m: float) -> RotorAero:
     d = _Deck(main)
-    rho = d.float("AirDens", lo=0, lo_open=True)
+    rho = (OPENFAST_DEFAULT_AIR_DENSITY if d.string("AirDens").lower() == "default"
+           else d.float("AirDens", lo=0, lo_open=True))
     blade_file = d.path.parent / d.string("ADBlFile(1)")
     if not blade_file.is_file():
         raise DeckError(d.path, "ADBlFile(1)", f"names '{blade_file}', which does not exist")

@@ -189,6 +189,7 @@ class ElastoDynMain:
     blades: tuple[ElastoDynBlade, ...]
     tower: ElastoDynTower
     hub_inertia_kg_m2: float = 0.0
+    tower_base_height_m: float = 0.0
 
 
 def _resolve(deck: _Deck, label: str) -> Path:
@@ -263,6 +264,7 @@ def read_elastodyn_main(path) -> ElastoDynMain:
         nacelle_mass_kg=d.float("NacMass", lo=0), rotor_speed_rpm=d.float("RotSpeed"),
         blades=blades, tower=read_elastodyn_tower(_resolve(d, "TwrFile")),
         hub_inertia_kg_m2=d.float("HubIner", lo=0),
+        tower_base_height_m=d.float("TowerBsHt") if d.has("TowerBsHt") else 0.0,
     )
 
 

@@ -9,14 +9,14 @@ from pathlib import Path
 import numpy as np
 
 from .blade import BladeModalProperties, BladeSections, blade_modal_properties, blade_sections
-from .constants import NREL_TOWER_FA_HZ, NREL_TOWER_SS_HZ
 from .beamdyn import find_beamdyn_main, read_beamdyn
 from .deck import ElastoDynMain, find_elastodyn_main, read_elastodyn_main
 from .errors import DeckError
 from .modeshapes import mode_shapes
+from .operating import OperatingData, operating_data
 from .tower import NacelleTower, nacelle_tower
 
-__all__ = ["Turbine", "load_turbine", "packaged_deck_dir"]
+__all__ = ["Turbine", "load_turbine", "packaged_deck_dir", "packaged_turbines"]
 
 
 def packaged_deck_dir() -> Path:
@@ -33,6 +33,7 @@ class Turbine:
     nacelle: NacelleTower
     mode_shape_source: str
     beamdyn: object | None = None     # turbine.beamdyn.BeamDynBlade, when the turbine has one
+    operating: OperatingData | None = None   # rated speed, hub height, pitch schedule... (turbine/operating.py)
 
     @property
     def blade_length_m(self) -> float:
@@ -47,13 +48,21 @@ class Turbine:
         return self.deck.path.stem
 
 
+def packaged_turbines() -> dict:
+    """Names accepted by --turbine for the packaged decks."""
+    root = Path(str(resources.files("turbine") / "data"))
+    return {"nrel5mw": root / "nrel5mw", "iea15mw": root / "iea15mw"}
+
+
 def load_turbine(path=None, mode_shape_source: str = "paper",
-                 tower_ss_hz: float = NREL_TOWER_SS_HZ,
-                 tower_fa_hz: float = NREL_TOWER_FA_HZ, beamdyn=None) -> Turbine:
+                 tower_ss_hz: float | None = None,
+                 tower_fa_hz: float | None = None, beamdyn=None) -> Turbine:
     """Read a deck (an ElastoDyn main file or a folder holding one; default the packaged NREL 5 MW).
     beamdyn: a BeamDyn main file for the blade's sections; default: one beside the ElastoDyn main
     file, if there is one (the packaged NREL 5 MW keeps its BeamDyn deck apart, in beamdyn/, so
     its multibody blade has the ElastoDyn masses the reduced model uses; pass it to use it)."""
+    if isinstance(path, str) and path.lower() in packaged_turbines():
+        path = packaged_turbines()[path.lower()]
     main = find_elastodyn_main(path if path is not None else packaged_deck_dir())
     if beamdyn is None:
         found = find_beamdyn_main(Path(main).parent)
@@ -64,8 +73,12 @@ def load_turbine(path=None, mode_shape_source: str = "paper",
 
 
 @lru_cache(maxsize=16)
-def _load(main: str, mode_shape_source: str, tower_ss_hz: float, tower_fa_hz: float, beamdyn: str = "") -> Turbine:
+def _load(main: str, mode_shape_source: str, tower_ss_hz: float | None, tower_fa_hz: float | None,
+          beamdyn: str = "") -> Turbine:
     deck = read_elastodyn_main(main)
+    op = operating_data(deck)
+    tower_ss_hz = op.tower_side_side_hz if tower_ss_hz is None else tower_ss_hz
+    tower_fa_hz = op.tower_fore_aft_hz if tower_fa_hz is None else tower_fa_hz
     b0 = deck.blades[0]
     for k, b in enumerate(deck.blades[1:], start=2):
         if not (np.array_equal(b.mass_per_length, b0.mass_per_length)
@@ -78,7 +91,7 @@ def _load(main: str, mode_shape_source: str, tower_ss_hz: float, tower_fa_hz: fl
     phi_in, phi_out = mode_shapes(mode_shape_source, length, b0)
     blade = blade_modal_properties(sec, phi_in, phi_out, b0.edge_damping_ratio, b0.flap_damping_ratio)
     tw = deck.tower
-    nac = nacelle_tower(tw, deck.tower_height_m, deck.hub_mass_kg, deck.nacelle_mass_kg, blade,
+    nac = nacelle_tower(tw, deck.tower_height_m - deck.tower_base_height_m, deck.hub_mass_kg, deck.nacelle_mass_kg, blade,
                         tower_ss_hz, tower_fa_hz, 0.5 * (tw.fa_damping_ratio + tw.ss_damping_ratio))
     bd = read_beamdyn(beamdyn) if beamdyn else None
-    return Turbine(deck, sec, blade, nac, mode_shape_source, bd)
+    return Turbine(deck, sec, blade, nac, mode_shape_source, bd, op)

@@ -31,12 +31,41 @@ from .turbulence import WindField, rotational_sample, synthesize_field
 __all__ = ["LoadSet", "steady_pitch_deg", "make_loads", "generalized_loads", "with_pulse", "gravity_generalized", "aero_for"]
 
 
-def steady_pitch_deg(wind_m_s: float) -> float:
-    """NREL 5 MW steady pitch: report Table 7-1 above rated (interpolated), 0 below."""
-    if wind_m_s <= NREL_RATED_WIND_M_S:
+def steady_pitch_deg(wind_m_s: float, turbine=None) -> float:
+    """Steady pitch [deg] at wind_m_s: the turbine's schedule (turbine/operating.py; the NREL 5 MW's
+    is report Table 7-1), else, with a rated power, the BEM pitch that holds rated power at rated
+    speed above rated wind; 0 below rated. Without a turbine: the NREL 5 MW's."""
+    op = getattr(turbine, "operating", None)
+    if op is None:
+        if wind_m_s <= NREL_RATED_WIND_M_S:
+            return 0.0
+        u, p = np.array(NREL_REGION3_PITCH_DEG).T
+        return float(np.interp(wind_m_s, u, p))
+    if wind_m_s <= op.rated_wind_m_s:
         return 0.0
-    u, p = np.array(NREL_REGION3_PITCH_DEG).T
-    return float(np.interp(wind_m_s, u, p))
+    if op.region3_pitch_deg:
+        return op.steady_pitch_deg(wind_m_s)
+    if op.rated_power_w is None:
+        return 0.0
+    return _bem_pitch(str(turbine.deck.path), float(wind_m_s), turbine)
+
+
+_PITCH_CACHE: dict = {}
+
+
+def _bem_pitch(key: str, wind_m_s: float, turbine) -> float:
+    """The pitch [deg] at which the loads' BEM (no precone, no tilt) gives rated power at rated
+    speed: the bisection of power(pitch) between 0 and 45 deg (power falls as pitch rises)."""
+    k = (key, round(wind_m_s, 6))
+    if k not in _PITCH_CACHE:
+        from scipy.optimize import brentq
+
+        from .bem import steady_rotor
+        aero = aero_for(turbine)
+        op = turbine.operating
+        f = lambda p: steady_rotor(aero, wind_m_s, op.rated_rotor_speed_rpm, p)["power_W"] - op.rated_power_w
+        _PITCH_CACHE[k] = 0.0 if f(0.0) <= 0 else float(brentq(f, 0.0, 45.0, xtol=1e-3))
+    return _PITCH_CACHE[k]
 
 
 def aero_for(turbine) -> RotorAero:
@@ -120,20 +149,23 @@ def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float
     clipped fraction of samples is reported in meta['clipped_fraction']."""
     t_wall = time.perf_counter()
     check_range("wind", wind_m_s, 0.0, None, "m/s", lo_open=True)
+    op = getattr(turbine, "operating", None)
+    cut_out = op.cut_out_wind_m_s if op is not None else NREL_CUT_OUT_WIND_M_S
     if not allow_beyond_cut_out:
-        check_range("wind", wind_m_s, 0.0, NREL_CUT_OUT_WIND_M_S, "m/s", lo_open=True,
-                    hint="25 m/s is the NREL 5-MW cut-out; --allow-beyond-cut-out to go beyond")
+        check_range("wind", wind_m_s, 0.0, cut_out, "m/s", lo_open=True,
+                    hint=f"{cut_out:g} m/s is this turbine's cut-out; --allow-beyond-cut-out to go beyond")
     check_range("ti", ti, 0.0, 1.0)
     check_range("duration", duration_s, 0.0, 1e5, "s", lo_open=True)
     check_range("dt", dt_s, 0.0, 0.1, "s", lo_open=True)
     check_range("rpm", rpm, 0.0, 20.0, "rpm")
-    pitch = steady_pitch_deg(wind_m_s) if pitch_deg is None else check_range("pitch", pitch_deg, -10, 90, "deg")
+    pitch = steady_pitch_deg(wind_m_s, turbine) if pitch_deg is None else check_range("pitch", pitch_deg, -10, 90, "deg")
     aero = aero_for(turbine)
     n = int(round(duration_s / dt_s))
     t = np.arange(n + 1) * dt_s
     omega = rpm * RPM_TO_RAD_S
     if field_ is None:
-        field_ = synthesize_field(wind_m_s, ti, duration_s, seed, hub_height_m=NREL_HUB_HEIGHT_M,
+        field_ = synthesize_field(wind_m_s, ti, duration_s, seed,
+                                  hub_height_m=op.hub_height_m if op is not None else NREL_HUB_HEIGHT_M,
                                   rotor_radius_m=aero.tip_radius_m, n_grid=n_grid,
                                   shear_exponent=shear_exponent)
     t_field = time.perf_counter() - t_wall
@@ -159,7 +191,8 @@ def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float
     hub_t = np.interp(t, field_.t_s, hub)
     meta = dict(wind_m_s=wind_m_s, ti=ti, seed=seed, field=field_.source, n_grid=n_grid,
                 shear_exponent=shear_exponent, field_wall_s=t_field,
-                wall_s=time.perf_counter() - t_wall, cut_in_m_s=NREL_CUT_IN_WIND_M_S, clipped_fraction=clipped)
+                wall_s=time.perf_counter() - t_wall,
+                cut_in_m_s=op.cut_in_wind_m_s if op is not None else NREL_CUT_IN_WIND_M_S, clipped_fraction=clipped)
     table = derivative_table(aero, float(wind.min()), float(wind.max()), omega, np.radians(pitch))
     meta["wall_s"] = time.perf_counter() - t_wall
     return LoadSet(t, x, wind, pN, pT, gen, hub_t, rpm, pitch, meta, table)

@@ -30,11 +30,13 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _common(p: argparse.ArgumentParser, *, duration=False, seed=False):
-    p.add_argument("--turbine", default=None, metavar="PATH",
-                   help="OpenFAST ElastoDyn main file or a folder holding one (default: packaged NREL 5 MW)")
+    p.add_argument("--turbine", default=None, metavar="PATH|NAME",
+                   help="OpenFAST ElastoDyn main file or a folder holding one, or a packaged turbine: nrel5mw "
+                        "(default), iea15mw")
     p.add_argument("--mode-shapes", default="paper", choices=("paper", "elastodyn"),
                    help="blade mode shapes: the paper's Eq. 49 (default) or the deck's polynomials")
-    p.add_argument("--rpm", type=float, default=PAPER_ROTOR_SPEED_RPM, help="rotor speed [rpm]")
+    p.add_argument("--rpm", type=float, default=None,
+                   help="rotor speed [rpm] (default: the turbine's rated speed; NREL 5 MW 12.1, the paper's)")
     p.add_argument("--beamdyn", default=None, metavar="FILE",
                    help="BeamDyn main file for the multibody blade's sections (default: one beside the ElastoDyn "
                         "main file, if any)")
@@ -81,11 +83,17 @@ def _cmd_frequencies(args) -> tuple[int, dict]:
     if args.aero == "two-way" and args.wind is None:
         raise ModelInputError("--aero two-way needs --wind (the steady wind of the aerodynamic damping) [m/s]")
     tb = _turbine(args)
-    out = {"rpm": rpm, "models": {}, "references": {
-        "blade_in_plane_hz": {"value": PAPER_BLADE_IN_PLANE_HZ, "source": "paper Table 1"},
-        "blade_out_of_plane_hz": {"value": PAPER_BLADE_OUT_OF_PLANE_HZ, "source": "paper Table 1"},
-        "tower_side_side_hz": {"value": NREL_TOWER_SS_HZ, "source": "NREL report Table 9-1 (FAST)"},
-        "tower_fore_aft_hz": {"value": NREL_TOWER_FA_HZ, "source": "NREL report Table 9-1 (FAST)"}}}
+    op = tb.operating
+    if op.name == "NREL 5 MW":
+        refs = {"blade_in_plane_hz": {"value": PAPER_BLADE_IN_PLANE_HZ, "source": "paper Table 1"},
+                "blade_out_of_plane_hz": {"value": PAPER_BLADE_OUT_OF_PLANE_HZ, "source": "paper Table 1"},
+                "tower_side_side_hz": {"value": NREL_TOWER_SS_HZ, "source": "NREL report Table 9-1 (FAST)"},
+                "tower_fore_aft_hz": {"value": NREL_TOWER_FA_HZ, "source": "NREL report Table 9-1 (FAST)"}}
+    else:
+        # the paper's Table 1 is the NREL blade's; the tower targets are this turbine's (turbine/operating.py)
+        refs = {"tower_side_side_hz": {"value": op.tower_side_side_hz, "source": op.sources.get("tower_side_side_hz", "")},
+                "tower_fore_aft_hz": {"value": op.tower_fore_aft_hz, "source": op.sources.get("tower_fore_aft_hz", "")}}
+    out = {"rpm": rpm, "turbine": op.name, "models": {}, "references": refs}
     for name in models:
         res = {}
         for label, r in (("parked", 0.0), ("rotating", rpm)):
@@ -140,8 +148,10 @@ def _frequencies_damping(args, tb, rpm, models, out):
 def _print_frequencies(out):
     for name, e in out["models"].items():
         print(f"{name} model (first modes, Hz; parked / {out['rpm']:g} rpm / reference)")
-        for k, ref in out["references"].items():
-            print(f"  {k:24s} {e['parked'][k]:8.4f} {e['rotating'][k]:8.4f} {ref['value']:8.4f}  ({ref['source']})")
+        for k in ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz", "tower_fore_aft_hz"):
+            ref = out["references"].get(k)
+            tail = f" {ref['value']:8.4f}  ({ref['source']})" if ref else ""
+            print(f"  {k:24s} {e['parked'][k]:8.4f} {e['rotating'][k]:8.4f}{tail}")
         if "damping" in e:
             print(f"  damping ratios at {out['wind_m_s']:g} m/s, {out['aero']} (collective modes; parked / rotating):")
             for m in ("edge", "flap"):
@@ -757,6 +767,8 @@ def main(argv=None) -> int:
             parser.print_help(sys.stderr)
             return EXIT_BAD_INPUT
         run, show = COMMANDS[args.command]
+        if getattr(args, "rpm", 0.0) is None:
+            args.rpm = _turbine(args).operating.rated_rotor_speed_rpm
         code, out = run(args)
     except ModelInputError as e:
         print(f"ccatmd: error: {e}", file=sys.stderr)

@@ -41,7 +41,7 @@ def steady_case(turbine, wind_m_s: float, rpm: float, aero: str = "two-way", pit
     operating point (its section derivatives) but not its mean loads: the blade decays about its
     undeformed shape, the state the reduced model is linearized about (it has no deflected
     geometry), so the two cases separate the linearization from the loaded beam's geometry."""
-    pitch = steady_pitch_deg(wind_m_s) if pitch_deg is None else pitch_deg
+    pitch = steady_pitch_deg(wind_m_s, turbine) if pitch_deg is None else pitch_deg
     loads = make_loads(turbine, wind_m_s, 0.0, 1, duration_s=duration_s, rpm=rpm, pitch_deg=pitch,
                        shear_exponent=0.0)
     if not mean_loads:
