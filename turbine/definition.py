@@ -54,10 +54,12 @@ def packaged_turbines() -> dict:
     return {"nrel5mw": root / "nrel5mw", "iea15mw": root / "iea15mw"}
 
 
-def load_turbine(path=None, mode_shape_source: str = "paper",
+def load_turbine(path=None, mode_shape_source: str = "auto",
                  tower_ss_hz: float | None = None,
                  tower_fa_hz: float | None = None, beamdyn=None) -> Turbine:
     """Read a deck (an ElastoDyn main file or a folder holding one; default the packaged NREL 5 MW).
+    mode_shape_source: 'paper' (Eq. 49, fitted to the NREL 5 MW blade), 'elastodyn' (the deck's
+    polynomials) or 'auto': the paper's for the NREL 5 MW, the deck's for any other turbine.
     beamdyn: a BeamDyn main file for the blade's sections; default: one beside the ElastoDyn main
     file, if there is one (the packaged NREL 5 MW keeps its BeamDyn deck apart, in beamdyn/, so
     its multibody blade has the ElastoDyn masses the reduced model uses; pass it to use it)."""
@@ -77,6 +79,8 @@ def _load(main: str, mode_shape_source: str, tower_ss_hz: float | None, tower_fa
           beamdyn: str = "") -> Turbine:
     deck = read_elastodyn_main(main)
     op = operating_data(deck)
+    if mode_shape_source == "auto":
+        mode_shape_source = "paper" if op.name == "NREL 5 MW" else "elastodyn"
     tower_ss_hz = op.tower_side_side_hz if tower_ss_hz is None else tower_ss_hz
     tower_fa_hz = op.tower_fore_aft_hz if tower_fa_hz is None else tower_fa_hz
     b0 = deck.blades[0]

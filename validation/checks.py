@@ -17,7 +17,7 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from turbine.constants import (NREL_BLADE_DAMPING_RATIO, NREL_TOWER_FA_HZ, NREL_TOWER_SS_HZ,
+from turbine.constants import (NREL_BLADE_DAMPING_RATIO,
                                PAPER_BLADE_IN_PLANE_HZ, PAPER_BLADE_IN_PLANE_RAD_S, PAPER_BLADE_OUT_OF_PLANE_HZ,
                                RPM_TO_RAD_S)
 
@@ -132,6 +132,27 @@ def _spectrum(x, dt):
 BANDS_HZ = {"1p": (0.15, 0.25), "flap": (0.6, 0.85), "edge": (0.85, 1.3)}
 """Frequency bands [Hz] of the in-plane tip response at 12.1 rpm: 1P (0.2 Hz, gravity), the
 flap mode seen through the flap-edge coupling (0.74 Hz rotating), the edgewise mode (1.1 Hz)."""
+PEAK_RANGES_HZ = {"in_plane": (0.8, 1.4), "out_of_plane": (0.55, 0.95)}
+"""Where the spectral peak of the in-plane / out-of-plane tip response is sought (NREL 5 MW)."""
+
+
+def bands_for(turbine, rpm: float) -> dict:
+    """The bands and peak ranges for a turbine: the NREL 5 MW's above at 12.1 rpm; for another
+    turbine (or speed) the same ratios to its 1P and its reduced model's rotating flap and edge
+    frequencies (NREL: 1P 0.202, flap 0.742, edge 1.102 Hz)."""
+    if getattr(turbine.operating, "name", "") == "NREL 5 MW" and abs(rpm - 12.1) < 1e-9:
+        return {"bands": dict(BANDS_HZ), "peaks": dict(PEAK_RANGES_HZ)}
+    from reduced_model import natural_frequencies, system_for
+    from turbine.case import Case
+    from turbine.devices import make_devices
+    f = natural_frequencies(system_for(Case(turbine, make_devices("none", turbine), rpm=rpm)))
+    f1p, ff, fe = rpm / 60.0, f["blade_out_of_plane_hz"], f["blade_in_plane_hz"]
+    ref = {"1p": 12.1 / 60, "flap": 0.742, "edge": 1.102}
+    scale = {"1p": f1p / ref["1p"], "flap": ff / ref["flap"], "edge": fe / ref["edge"]}
+    bands = {k: (lo * scale[k], hi * scale[k]) for k, (lo, hi) in BANDS_HZ.items()}
+    peaks = {"in_plane": tuple(v * scale["edge"] for v in PEAK_RANGES_HZ["in_plane"]),
+             "out_of_plane": tuple(v * scale["flap"] for v in PEAK_RANGES_HZ["out_of_plane"])}
+    return {"bands": bands, "peaks": peaks}
 
 
 def peak_frequency(x, dt: float, f_lo: float, f_hi: float) -> float:
@@ -142,22 +163,23 @@ def peak_frequency(x, dt: float, f_lo: float, f_hi: float) -> float:
     return whirl_frequency(x, dt, f_lo, f_hi)
 
 
-def response_metrics(res, rpm: float, blade: int = 1) -> dict:
+def response_metrics(res, rpm: float, blade: int = 1, bands: dict | None = None) -> dict:
     """Statistics of blade `blade`'s tip (in- and out-of-plane): std, peak, p2p, mean, the 1P
     amplitude and the in-plane spectral peak frequency (0.8-1.4 Hz), high-frequency std (> 2 Hz)."""
     dt = float(res.t[1] - res.t[0])
     out = {}
+    bands = bands or {"bands": BANDS_HZ, "peaks": PEAK_RANGES_HZ}
     f1p = rpm * RPM_TO_RAD_S / (2 * np.pi)
     for key, name in (("in_plane", f"q{blade}_in"), ("out_of_plane", f"q{blade}_out")):
         x = res.dof(name)
         f, a = _spectrum(x, dt)
         k1 = np.argmin(np.abs(f - f1p))
-        pk = peak_frequency(x, dt, *((0.8, 1.4) if key == "in_plane" else (0.55, 0.95)))
+        pk = peak_frequency(x, dt, *bands["peaks"][key])
         X = np.fft.rfft(x - x.mean())
         fx = np.fft.rfftfreq(x.size, dt)
         hi = np.fft.irfft(X * (fx > 2.0), x.size)
         bands = {name: float(np.std(np.fft.irfft(X * ((fx >= lo) & (fx < hi_)), x.size)))
-                 for name, (lo, hi_) in BANDS_HZ.items()}
+                 for name, (lo, hi_) in bands["bands"].items()}
         out[key] = {"std": float(np.std(x)), "peak": float(np.max(np.abs(x))), "p2p": float(np.ptp(x)),
                     "mean": float(np.mean(x)), "amp_1p": float(np.max(a[max(k1 - 2, 0):k1 + 3])),
                     "mode_peak_hz": float(pk), "std_above_2hz": float(np.std(hi)),
@@ -188,12 +210,12 @@ def detuning_table(turbine, plan, loads) -> dict:
     base = dict(wind_m_s=plan.wind_m_s, ti=plan.ti, seed=plan.seed, duration_s=plan.duration_s, rpm=plan.rpm,
                 cable="consistent")
     none_case, _, _ = build_case(turbine, RunOptions(device="none", **base), loads=loads)
-    m0 = response_metrics(red_sim(none_case), plan.rpm)["in_plane"]
+    m0 = response_metrics(red_sim(none_case), plan.rpm, bands=plan.bands)["in_plane"]
 
     def row(tuning, w, factor):
         case, _, _ = build_case(turbine, RunOptions(device="tmd", tuning=tuning, tmd_frequency_rad_s=w, **base),
                                 loads=loads)
-        m = response_metrics(red_sim(case), plan.rpm)["in_plane"]
+        m = response_metrics(red_sim(case), plan.rpm, bands=plan.bands)["in_plane"]
         return {"factor": factor, "tuning_rad_s": w,
                 "std_reduction_pct": 100 * (1 - m["std"] / m0["std"]),
                 "p2p_reduction_pct": 100 * (1 - m["p2p"] / m0["p2p"]),
@@ -203,20 +225,21 @@ def detuning_table(turbine, plan, loads) -> dict:
     return {"own_rad_s": own, "rows": rows, "paper_rad_s": w_paper, "paper": row("paper", w_paper, w_paper / own)}
 
 
-def _frequency_gap_finding(freqs: dict, rpm: float) -> dict:
-    """What the rotating in-plane frequency gap means, written from its sign and size."""
+def _frequency_gap_finding(freqs: dict, rpm: float, zeta: float = NREL_BLADE_DAMPING_RATIO) -> dict:
+    """What the rotating in-plane frequency gap means, written from its sign and size (zeta: the
+    blade's structural damping ratio, the deck's)."""
     fr, fm = freqs["reduced"]["rotating"]["blade_in_plane_hz"], freqs["multibody"]["rotating"]["blade_in_plane_hz"]
-    bw = 2 * NREL_BLADE_DAMPING_RATIO * fm
+    bw = 2 * zeta * fm
     gap = fr - fm
     side = ("higher: its assumed mode shape (paper Eq. 49) constrains the beam, a Rayleigh-Ritz stiffening"
             if gap > 0 else "lower than the beam's")
     if abs(gap) > bw:
         effect = (f"larger than the half-power bandwidth {1e3 * bw:.1f} mHz at the structural damping ratio "
-                  f"{100 * NREL_BLADE_DAMPING_RATIO:.3f} %, so lightly damped resonant responses of the two models drift "
+                  f"{100 * zeta:.3f} %, so lightly damped resonant responses of the two models drift "
                   f"out of phase over a long record (low correlation without added damping)")
     else:
         effect = (f"within the half-power bandwidth {1e3 * bw:.1f} mHz at the structural damping ratio "
-                  f"{100 * NREL_BLADE_DAMPING_RATIO:.3f} %, so the resonant responses stay in phase")
+                  f"{100 * zeta:.3f} %, so the resonant responses stay in phase")
     return {"name": "frequency_gap_vs_bandwidth", "value": gap, "unit": "Hz",
             "text": f"in-plane mode at {rpm:g} rpm: reduced {fr:.4f} Hz, multibody {fm:.4f} Hz (the reduced model is "
                     f"{abs(1e3 * gap):.1f} mHz, {abs(100 * (fr / fm - 1)):.2f} % {side}); the gap is {effect}"}
@@ -316,6 +339,7 @@ class ValidationPlan:
     ti: float = 0.10
     rpm: float = 12.1
     two_way: bool = True            # every case also with two-way aerodynamics, and the damping decays
+    bands: dict | None = None       # frequency bands (bands_for); set by run_validation
 
     @classmethod
     def quick(cls):
@@ -358,6 +382,8 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
 
     mbo = mb_options or MultibodyOptions()
     t_start = time.perf_counter()
+    plan = replace(plan, bands=bands_for(turbine, plan.rpm))
+    nrel = getattr(turbine.operating, "name", "") == "NREL 5 MW"
     checks: list[Check] = []
     findings: list[dict] = []
     calibrations: list[dict] = []     # values that hold by construction: shown with their targets
@@ -401,22 +427,34 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     freqs = {"reduced": {"parked": red_freq(0.0), "rotating": red_freq(plan.rpm)}}
     freqs["multibody"] = {"parked": mb_out[("frequencies", 0.0)], "rotating": mb_out[("frequencies", plan.rpm)]}
     keys = ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz", "tower_fore_aft_hz")
+    op = turbine.operating
     refs = {"blade_in_plane_hz": (PAPER_BLADE_IN_PLANE_HZ, "freq_vs_paper"),
             "blade_out_of_plane_hz": (PAPER_BLADE_OUT_OF_PLANE_HZ, "freq_vs_paper"),
-            "tower_side_side_hz": (NREL_TOWER_SS_HZ, None),
-            "tower_fore_aft_hz": (NREL_TOWER_FA_HZ, None)}
+            "tower_side_side_hz": (turbine.nacelle.target_side_side_hz, None),
+            "tower_fore_aft_hz": (turbine.nacelle.target_fore_aft_hz, None)}
+    if not nrel:
+        findings.append({"name": "turbine.not_the_papers", "value": None, "unit": "",
+                         "text": f"{op.name}: the paper's blade frequencies (Table 1), mode shapes (Eq. 49), tuning "
+                                 f"(6.67 rad/s) and vertical rotor are the NREL 5 MW's. Here: no checks against the "
+                                 f"paper's Table 1; the reduced model uses the deck's mode shapes; the dampers are "
+                                 f"tuned to this blade's own in-plane frequency, their stroke limit scaled by its "
+                                 f"chord; precone {turbine.deck.precone_deg:g} deg and tilt {turbine.deck.shaft_tilt_deg:g} "
+                                 f"deg are not modelled (vertical rotor, as the paper), nor any pre-bend; bands and "
+                                 f"peak ranges scaled to its frequencies (bands_for)"})
     for model in ("reduced", "multibody"):
         for state in ("parked", "rotating"):
             for k in keys:
                 if state == "rotating" and k == "blade_out_of_plane_hz":
                     continue   # the paper's 0.6767 Hz is the parked flap frequency; rotation adds ~7 %
+                if k.startswith("blade") and not nrel:
+                    continue   # the paper's Table 1 is the NREL blade's
                 ref, tk = refs[k]
                 if k.startswith("tower"):
-                    # kn is solved so the parked reduced model hits Table 9-1 (turbine/tower.py): a
+                    # kn is solved so the parked reduced model hits the tower targets (turbine/tower.py): a
                     # calibration target, reported as such, not a check
                     calibrations.append({"name": f"frequency.{model}.{state}.{k[:-3]}", "value": freqs[model][state][k],
-                                         "unit": "Hz", "target": ref, "how": "kn solved in closed form for NREL "
-                                         "Table 9-1's parked tower frequencies (turbine/tower.py)"})
+                                         "unit": "Hz", "target": ref, "how": "kn solved in closed form for the parked "
+                                         "tower targets (NREL: Table 9-1; another turbine: turbine/operating.py)"})
                     continue
                 src = "paper Table 1" if k.startswith("blade") else "NREL Table 9-1"
                 checks.append(_rel(f"frequency.{model}.{state}.{k[:-3]}", freqs[model][state][k], ref, tk, "Hz",
@@ -484,7 +522,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                                     "a run must complete", mb2.message))
             else:
                 runs[label]["reduced_two_way"] = red_sim(replace(case, aero="two-way"), q0=mb2.q[:, 0], v0=mb2.qd[:, 0])
-        metrics[label] = {m: response_metrics(r, plan.rpm) for m, r in runs[label].items() if not r.failed}
+        metrics[label] = {m: response_metrics(r, plan.rpm, bands=plan.bands) for m, r in runs[label].items() if not r.failed}
         metrics[label]["_controller"] = info.get("design", "")
         red, m_ = runs[label]["reduced"], mb
         Mr, Mm = metrics[label]["reduced"], metrics[label]["multibody"]
@@ -569,9 +607,9 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
             rp = runs[label]["reduced_paper_cable"]
             err = {}
             for nm, r in (("paper", rp), ("consistent", red)):
-                e_std = abs(response_metrics(r, plan.rpm)["in_plane"]["std"] / Mm["in_plane"]["std"] - 1)
+                e_std = abs(response_metrics(r, plan.rpm, bands=plan.bands)["in_plane"]["std"] / Mm["in_plane"]["std"] - 1)
                 err[nm] = {"std_error": e_std, "correlation": _corr(r.dof("q1_in"), m_.dof("q1_in")),
-                           "p2p": response_metrics(r, plan.rpm)["in_plane"]["p2p"]}
+                           "p2p": response_metrics(r, plan.rpm, bands=plan.bands)["in_plane"]["p2p"]}
             closer = min(err, key=lambda k: (err[k]["std_error"] - err[k]["correlation"]))
             findings.append({"name": f"cable.{label}.which_reduced_cable_model", "value": closer,
                              "detail": err, "text": f"the multibody CCATMD ({T / 1e3:.0f} kN) in-plane response is "
@@ -668,9 +706,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                                      + "; ".join(red)})
 
     # ---- explanation of a frequency gap --------------------------------------------------------
-    fr, fm = freqs["reduced"]["rotating"]["blade_in_plane_hz"], freqs["multibody"]["rotating"]["blade_in_plane_hz"]
-    bw = 2 * NREL_BLADE_DAMPING_RATIO * fm
-    findings.append(_frequency_gap_finding(freqs, plan.rpm))
+    findings.append(_frequency_gap_finding(freqs, plan.rpm, turbine.deck.blades[0].edge_damping_ratio))
     if plan.duration_s < FULL_RECORD_S:
         for c in checks:
             if c.name.startswith(STATISTICAL_PREFIXES):

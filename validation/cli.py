@@ -33,8 +33,9 @@ def _common(p: argparse.ArgumentParser, *, duration=False, seed=False):
     p.add_argument("--turbine", default=None, metavar="PATH|NAME",
                    help="OpenFAST ElastoDyn main file or a folder holding one, or a packaged turbine: nrel5mw "
                         "(default), iea15mw")
-    p.add_argument("--mode-shapes", default="paper", choices=("paper", "elastodyn"),
-                   help="blade mode shapes: the paper's Eq. 49 (default) or the deck's polynomials")
+    p.add_argument("--mode-shapes", default="auto", choices=("auto", "paper", "elastodyn"),
+                   help="reduced model's blade mode shapes: the paper's Eq. 49 (fitted to the NREL 5 MW) or the deck's "
+                        "polynomials; auto (default): the paper's for the NREL 5 MW, the deck's for another turbine")
     p.add_argument("--rpm", type=float, default=None,
                    help="rotor speed [rpm] (default: the turbine's rated speed; NREL 5 MW 12.1, the paper's)")
     p.add_argument("--beamdyn", default=None, metavar="FILE",
@@ -292,7 +293,7 @@ def _cmd_simulate(args) -> tuple[int, dict]:
            "wind_m_s": o.wind_m_s, "ti": o.ti, "seed": o.seed, "rpm": o.rpm, "pitch_deg": loads.pitch_deg,
            "aero": o.aero,
            **res.stats(), "loads_wall_s": info.get("loads_wall_s", 0.0),
-           "controller": info.get("design", ""), "stroke_limit_m": o.stroke_limit_m,
+           "controller": info.get("design", ""), "stroke_limit_m": info["run_options"].stroke_limit_m,
            "stroke_exceeded": bool(res.meta.get("stroke_exceeded", False)),
            "inputs_hash": res.meta["inputs_hash"]}
     if args.model == "multibody":
@@ -337,9 +338,10 @@ def _cmd_stability(args) -> tuple[int, dict]:
     from reduced_model.design import design_lqr
     from reduced_model.stability import floquet_stability
     from turbine.case import Case
-    from validation.runs import devices_for
+    from validation.runs import devices_for, for_turbine
     tb = _turbine(args)
     o = _run_options(args)
+    o = for_turbine(tb, o)
     case = Case(tb, devices_for(tb, o), rpm=o.rpm, cable_model=o.cable)
     if o.device in ("atmd", "ccatmd"):
         fb, _ = design_lqr(case, o.design, reference="zero")
@@ -606,7 +608,8 @@ def _device_args(p, stability=False):
     p.add_argument("--tmd-frequency", default=None, help="blade damper tuning frequency [Hz] or 1P")
     p.add_argument("--mass-ratio", type=float, default=0.03)
     p.add_argument("--location", type=float, default=0.75, help="damper position x0/L")
-    p.add_argument("--stroke-limit", type=float, default=1.5, help="+- damper stroke [m]")
+    p.add_argument("--stroke-limit", type=float, default=None,
+                   help="+- damper stroke [m] (default: the paper's 1.5 m; on another blade scaled by its chord at x0)")
     p.add_argument("--force-limit", type=float, default=float("inf"), help="actuator force limit [N]")
 
 

@@ -12,7 +12,8 @@ import numpy as np
 
 from turbine.aero_coupling import AERO_MODES
 from turbine.case import Case
-from turbine.constants import PAPER_DAMPER_LOCATION_FRACTION, PAPER_MASS_RATIO, RPM_TO_RAD_S
+from turbine.constants import (PAPER_DAMPER_LOCATION_FRACTION, PAPER_MASS_RATIO, PAPER_STROKE_AVAILABLE_M,
+                               RPM_TO_RAD_S)
 from turbine.devices import DEVICE_KINDS, make_devices
 from turbine.errors import ModelInputError, check_range
 from turbine.loads import make_loads
@@ -48,7 +49,7 @@ class RunOptions:
     tmd_frequency_rad_s: float | None = None
     mass_ratio: float = PAPER_MASS_RATIO
     location_fraction: float = PAPER_DAMPER_LOCATION_FRACTION
-    stroke_limit_m: float = 1.5
+    stroke_limit_m: float | None = None   # default: the paper's 1.5 m, scaled by the chord at x0 on another blade
     force_limit_n: float = float("inf")
     allow_beyond_cut_out: bool = False
     bts: str | None = None
@@ -74,10 +75,37 @@ class RunOptions:
             check_range("design_seed", self.design_seed, 0, 2**32 - 1)
         check_range("--rpm", self.rpm, 0.0, 20.0, "rpm")
         check_range("--mass-ratio", self.mass_ratio, 0.0, 0.2, lo_open=True)
-        check_range("--stroke-limit", self.stroke_limit_m, 0.0, None, "m", lo_open=True)
+        if self.stroke_limit_m is not None:
+            check_range("--stroke-limit", self.stroke_limit_m, 0.0, None, "m", lo_open=True)
         if not self.force_limit_n > 0:
             raise ModelInputError(f"--force-limit = {self.force_limit_n:g} N must be > 0 (inf: no limit)")
         return self
+
+
+def for_turbine(tb, o: RunOptions) -> RunOptions:
+    """The paper's device design on this turbine (Section 6.1): on the NREL 5 MW as the paper (6.67
+    rad/s, +-1.5 m); on another blade the same rules at its own scale: tuned (Luft, rotation-
+    corrected) to its own rotating in-plane frequency, the stroke limit the paper's 1.5 m scaled by
+    the chord at the damper over the NREL 5 MW's chord there."""
+    nrel = tb.operating is not None and tb.operating.name == "NREL 5 MW"
+    kw = {}
+    if o.stroke_limit_m is None:
+        kw["stroke_limit_m"] = PAPER_STROKE_AVAILABLE_M / 2 if nrel else (
+            PAPER_STROKE_AVAILABLE_M / 2 * _chord_at(tb, o.location_fraction) / _chord_at(_nrel(), o.location_fraction))
+    if not nrel and o.tuning == "paper" and o.tmd_frequency_rad_s is None:
+        kw["tuning"] = "own"
+    return replace(o, **kw) if kw else o
+
+
+def _nrel():
+    from turbine import load_turbine
+    return load_turbine()
+
+
+def _chord_at(tb, fraction: float) -> float:
+    from turbine.loads import aero_for
+    aero = aero_for(tb)
+    return float(np.interp(fraction * tb.blade_length_m, aero.span_m, aero.chord_m))
 
 
 def own_in_plane_rad_s(tb, rpm: float) -> float:
@@ -115,8 +143,8 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
     """(case with controller, LoadSet, info): info holds loads_wall_s and the design record.
     design_loads: the LoadSet the stroke-aware weights are tuned on (default: made for
     o.design_seed_used)."""
-    o.validate()
-    info = {}
+    o = for_turbine(tb, o.validate())
+    info = {"run_options": o}
     if loads is None:
         t0 = time.perf_counter()
         fld = None
