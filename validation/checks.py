@@ -168,18 +168,18 @@ def response_metrics(res, rpm: float, blade: int = 1, bands: dict | None = None)
     amplitude and the in-plane spectral peak frequency (0.8-1.4 Hz), high-frequency std (> 2 Hz)."""
     dt = float(res.t[1] - res.t[0])
     out = {}
-    bands = bands or {"bands": BANDS_HZ, "peaks": PEAK_RANGES_HZ}
+    ranges = bands or {"bands": BANDS_HZ, "peaks": PEAK_RANGES_HZ}
     f1p = rpm * RPM_TO_RAD_S / (2 * np.pi)
     for key, name in (("in_plane", f"q{blade}_in"), ("out_of_plane", f"q{blade}_out")):
         x = res.dof(name)
         f, a = _spectrum(x, dt)
         k1 = np.argmin(np.abs(f - f1p))
-        pk = peak_frequency(x, dt, *bands["peaks"][key])
+        pk = peak_frequency(x, dt, *ranges["peaks"][key])
         X = np.fft.rfft(x - x.mean())
         fx = np.fft.rfftfreq(x.size, dt)
         hi = np.fft.irfft(X * (fx > 2.0), x.size)
         bands = {name: float(np.std(np.fft.irfft(X * ((fx >= lo) & (fx < hi_)), x.size)))
-                 for name, (lo, hi_) in bands["bands"].items()}
+                 for name, (lo, hi_) in ranges["bands"].items()}
         out[key] = {"std": float(np.std(x)), "peak": float(np.max(np.abs(x))), "p2p": float(np.ptp(x)),
                     "mean": float(np.mean(x)), "amp_1p": float(np.max(a[max(k1 - 2, 0):k1 + 3])),
                     "mode_peak_hz": float(pk), "std_above_2hz": float(np.std(hi)),
