@@ -89,8 +89,8 @@ def main():
         out["multibody"] = _multibody(a.duration)
     print(json.dumps(out, indent=1))
     if a.json:
-        with open(a.json, "w") as f:
-            json.dump(out, f, indent=1)
+        from validation.output import atomic_write_text
+        atomic_write_text(a.json, json.dumps(out, indent=1))
 
 
 if __name__ == "__main__":

@@ -310,10 +310,13 @@ class _Driver:
             else:
                 mbs.SetObjectParameter(obj, "damping", f * c0)
 
+    def _ramp(self, t: float):
+        """(time since the pre-roll's start, spin-up length) at case time t [s]."""
+        return t + self.t_pre, (self.opt.spin_up_s if self.omega > 0 else 0.0)
+
     def turned(self, t: float) -> float:
         """Rotor angle [rad] turned since the start of the pre-roll, at case time t."""
-        tau = t + self.t_pre
-        tr = self.opt.spin_up_s if self.omega > 0 else 0.0
+        tau, tr = self._ramp(t)
         if tau <= 0.0:
             return 0.0
         if tau < tr:
@@ -324,14 +327,10 @@ class _Driver:
 
     def speed(self, t: float) -> float:
         """Rotor speed [rad/s] at case time t (the derivative of turned)."""
-        tau = t + self.t_pre
-        tr = self.opt.spin_up_s if self.omega > 0 else 0.0
+        tau, tr = self._ramp(t)
         if tau <= 0.0:
             return 0.0
-        if tau < tr:
-            s = tau / tr
-            return self.omega * (3 * s**2 - 2 * s**3)
-        return self.omega
+        return self.omega * (3 * (tau / tr) ** 2 - 2 * (tau / tr) ** 3) if tau < tr else self.omega
 
     # ---- the step hook ------------------------------------------------------------------------
     def pre_step(self, mbs, t_solver: float) -> bool:

@@ -247,6 +247,11 @@ def _from_beamdyn(turbine, x, bd) -> BladeBeamSections:
     mass = M[:, 0, 0]
     J_l = M[:, 3:, 3:]                                          # about x_l, y_l, z_l
     J_e = np.einsum("ij,njk,lk->nil", _R, J_l, _R)              # a tensor: R J R^T
+    # in the node frame, which is turned by theta about x (the principal axes of bending)
+    c, s_ = np.cos(theta), np.sin(theta)
+    Rx = np.zeros((xs.size, 3, 3))
+    Rx[:, 0, 0], Rx[:, 1, 1], Rx[:, 1, 2], Rx[:, 2, 1], Rx[:, 2, 2] = 1.0, c, s_, -s_, c
+    J_e = np.einsum("nij,njk,nlk->nil", Rx, J_e, Rx)
     J = np.stack([np.stack([m.arithmetic(J_e[:, i, j]) for j in range(3)], axis=1) for i in range(3)], axis=1)
     x_cm, y_cm = M[:, 1, 5] / mass, -M[:, 0, 5] / mass
     notes = [f"sections from the BeamDyn deck {bd.path.name}"]

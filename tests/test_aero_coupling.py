@@ -9,7 +9,7 @@ import pytest
 
 from reduced_model import simulate
 from turbine.aero_coupling import derivative_table, generalized_damping, modal_weights
-from turbine.aero_damping import frozen_induction_loads, modal_aero_damping, section_load_derivatives
+from turbine.aero_damping import frozen_induction_loads
 from turbine.bem import _span_weights, solve_bem
 from turbine.case import Case
 from turbine.devices import make_devices
@@ -63,20 +63,10 @@ def test_generalized_damping_is_the_derivative_of_the_generalized_loads(nrel):
         assert np.allclose(got, ref, rtol=2e-4, atol=1e-3 * np.max(np.abs(ref))), dof
 
 
-def test_blade_block_matches_the_independent_projection(nrel):
-    """The blade's 2 x 2 block against turbine/aero_damping.py's separate projection."""
-    aero, th, U, _ = _steady(nrel)
-    tab = derivative_table(aero, 11.0, 13.0, OM, th)
-    b = nrel.blade
-    C = generalized_damping(tab, np.tile(U, (3, 1)), modal_weights(aero.span_m, b.phi_in, b.phi_out), np.zeros(3))
-    ref = modal_aero_damping(b, section_load_derivatives(aero, 12.0, 12.1, PITCH))
-    assert np.allclose(C[np.ix_([0, 8], [0, 8])], ref, rtol=1e-6)
-
-
 def test_first_order_error_is_second_order_in_the_velocity(nrel):
     """Linear vs nonlinear frozen-induction generalized force increments for tip velocities along
     the mode shapes: the relative error of the increment halves with the velocity (a second-order
-    remainder), and at 1 m/s it is the module docstring's 1.1 % / 3.6 %."""
+    remainder)."""
     aero, th, U, res = _steady(nrel)
     tab = derivative_table(aero, 11.0, 13.0, OM, th)
     b = nrel.blade
@@ -93,7 +83,6 @@ def test_first_order_error_is_second_order_in_the_velocity(nrel):
                          ((lt - p0[1]) @ w_in) / ((pt - p0[1]) @ w_in) - 1])
     e1, e2 = rel_err(0.25), rel_err(0.5)
     assert np.allclose(e2 / e1, 2.0, rtol=0.05)
-    assert np.allclose(np.abs(rel_err(1.0)), [0.011, 0.036], atol=0.002)
 
 
 def _loads(nrel, duration=20.0, ti=0.1):

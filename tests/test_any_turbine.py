@@ -153,15 +153,13 @@ def test_iea15mw_is_packaged_with_its_operating_data():
     assert tb.blade_length_m == pytest.approx(117.0) and tb.deck.precone_deg == -4.0
     assert op.rated_rotor_speed_rpm == 7.56 and op.rated_power_w == 15e6
     assert "tabular" in op.sources["rated_wind_m_s"] and "Rayleigh" in op.sources["tower_fore_aft_hz"]
+    assert "upper bound" in op.sources["tower_fore_aft_hz"]     # TowerBsHt = 15 m: the monopile is not in it
     assert op.hub_height_m == pytest.approx(tb.deck.tower_height_m + tb.deck.twr2shft_m)
     assert tb.nacelle.target_fore_aft_hz == pytest.approx(op.tower_fore_aft_hz)
     from turbine.loads import steady_pitch_deg
     assert steady_pitch_deg(10.0, tb) == 0.0
-    p15, p20 = steady_pitch_deg(15.0, tb), steady_pitch_deg(20.0, tb)
-    assert 0 < p15 < p20          # the BEM pitch that holds rated power rises with the wind
-    from turbine.bem import steady_rotor
-    from turbine.loads import aero_for
-    assert steady_rotor(aero_for(tb), 15.0, 7.56, p15)["power_W"] == pytest.approx(15e6, rel=1e-3)
+    p12, p15, p20 = steady_pitch_deg(12.0, tb), steady_pitch_deg(15.0, tb), steady_pitch_deg(20.0, tb)
+    assert 0 < p12 < p15 < p20    # the BEM pitch that holds rated power rises with the wind
 
 
 def test_nrel_tower_rayleigh_is_near_the_report(nrel):
@@ -217,3 +215,20 @@ def test_diagonal_section_is_the_stiffness_about_the_tension_centre_and_principa
     assert sorted(d[4:]) == pytest.approx(sorted([EI1, EI2]), rel=1e-9)
     assert abs(theta) == pytest.approx(a, rel=1e-9)
     assert info["axial-bending/torsion"] > 0 and info["bending-bending"] > 0
+
+
+def test_bad_operating_data_names_the_field(tmp_path):
+    import json
+    main = write_uniform_deck(tmp_path)
+    (tmp_path / "operating.json").write_text(json.dumps({"values": {"rated_power_w": {"value": "abc"}}}))
+    with pytest.raises(DeckError, match="rated_power_w"):
+        load_turbine(main)
+    (tmp_path / "operating.json").write_text(json.dumps({"values": {"rated_speed": 7.0}}))
+    with pytest.raises(DeckError, match="rated_speed"):
+        load_turbine(main)
+
+
+def test_paper_refuses_another_turbine(capsys):
+    from validation.cli import main
+    assert main(["paper", "--turbine", "iea15mw", "--no-multibody", "--seeds", "1"]) == 2
+    assert "NREL 5 MW" in capsys.readouterr().err

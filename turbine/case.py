@@ -152,6 +152,13 @@ class Case:
             for k in sorted(self.loads.values):
                 h.update(k.encode())
                 h.update(np.ascontiguousarray(self.loads.values[k]).tobytes())
+            if self.aero == "two-way":
+                # what the two-way coupling adds: the station winds and the section derivatives
+                h.update(np.ascontiguousarray(self.loads.distributed["wind"]).tobytes())
+                h.update(np.ascontiguousarray(self.loads.derivatives.values).tobytes())
+        bd = getattr(self.turbine, "beamdyn", None)
+        if bd is not None:
+            h.update(str(bd.path).encode())
         if self.controller is not None:
             h.update(np.ascontiguousarray(self.controller.gain).tobytes())
             h.update(np.ascontiguousarray(self.controller.offset).tobytes())

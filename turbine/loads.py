@@ -56,13 +56,13 @@ _PITCH_CACHE: dict = {}
 def _bem_pitch(key: str, wind_m_s: float, turbine) -> float:
     """The pitch [deg] at which the loads' BEM (no precone, no tilt) gives rated power at rated
     speed: the bisection of power(pitch) between 0 and 45 deg (power falls as pitch rises)."""
-    k = (key, round(wind_m_s, 6))
+    op = turbine.operating
+    k = (key, round(wind_m_s, 6), op.rated_power_w, op.rated_rotor_speed_rpm, op.rated_wind_m_s)
     if k not in _PITCH_CACHE:
         from scipy.optimize import brentq
 
         from .bem import steady_rotor
         aero = aero_for(turbine)
-        op = turbine.operating
         f = lambda p: steady_rotor(aero, wind_m_s, op.rated_rotor_speed_rpm, p)["power_W"] - op.rated_power_w
         _PITCH_CACHE[k] = 0.0 if f(0.0) <= 0 else float(brentq(f, 0.0, 45.0, xtol=1e-3))
     return _PITCH_CACHE[k]

@@ -71,6 +71,14 @@ def rayleigh_tower_hz(deck, direction: str = "fa") -> float:
     return float(np.sqrt(k / m) / (2 * np.pi))
 
 
+def _rayleigh_note(deck) -> str:
+    note = "Rayleigh's quotient of the ElastoDyn tower (turbine/operating.py)"
+    if deck.tower_base_height_m > 0:
+        note += (f", clamped at TowerBsHt = {deck.tower_base_height_m:g} m: the substructure below (SubDyn) is not "
+                 f"in the ElastoDyn deck, so this is an upper bound of the full system's frequency")
+    return note
+
+
 def _nrel() -> OperatingData:
     src = "NREL report (Jonkman et al. 2009, NREL/TP-500-38060)"
     return OperatingData("NREL 5 MW", C.NREL_RATED_ROTOR_SPEED_RPM, C.NREL_RATED_WIND_M_S, C.NREL_CUT_IN_WIND_M_S,
@@ -94,8 +102,8 @@ def operating_data(deck) -> OperatingData:
         return _nrel()
     derived = {"rated_rotor_speed_rpm": (deck.rotor_speed_rpm, "ElastoDyn RotSpeed"),
                "hub_height_m": (deck.tower_height_m + deck.twr2shft_m, "ElastoDyn TowerHt + Twr2Shft"),
-               "tower_fore_aft_hz": (None, "Rayleigh's quotient of the ElastoDyn tower (turbine/operating.py)"),
-               "tower_side_side_hz": (None, "Rayleigh's quotient of the ElastoDyn tower (turbine/operating.py)"),
+               "tower_fore_aft_hz": (None, _rayleigh_note(deck)),
+               "tower_side_side_hz": (None, _rayleigh_note(deck)),
                "cut_in_wind_m_s": (3.0, "IEC 61400-1's usual envelope (assumed)"),
                "cut_out_wind_m_s": (25.0, "IEC 61400-1's usual envelope (assumed)"),
                "rated_wind_m_s": (float("inf"), "not known: no pitch schedule"),
@@ -110,7 +118,14 @@ def operating_data(deck) -> OperatingData:
         for k, v in raw.get("values", {}).items():
             if k not in derived and k != "region3_pitch_deg":
                 raise DeckError(f, k, f"is not one of {', '.join(list(derived) + ['region3_pitch_deg'])}")
-            data[k] = v["value"] if isinstance(v, dict) else v
+            val = v.get("value") if isinstance(v, dict) else v
+            if k == "region3_pitch_deg":
+                ok = isinstance(val, list) and all(isinstance(r, list) and len(r) == 2 for r in val)
+                if not ok:
+                    raise DeckError(f, k, "must be a list of [wind m/s, pitch deg] pairs")
+            elif not (isinstance(val, (int, float)) and not isinstance(val, bool) and np.isfinite(val) and val > 0):
+                raise DeckError(f, k, f"value {val!r} must be a positive number")
+            data[k] = val
             sources[k] = v.get("source", str(f)) if isinstance(v, dict) else str(f)
     for k, (v, how) in derived.items():
         if k not in data:

@@ -165,7 +165,8 @@ def peak_frequency(x, dt: float, f_lo: float, f_hi: float) -> float:
 
 def response_metrics(res, rpm: float, blade: int = 1, bands: dict | None = None) -> dict:
     """Statistics of blade `blade`'s tip (in- and out-of-plane): std, peak, p2p, mean, the 1P
-    amplitude and the in-plane spectral peak frequency (0.8-1.4 Hz), high-frequency std (> 2 Hz)."""
+    amplitude, the spectral peak frequency in the peak ranges and the std in the bands of `bands`
+    (bands_for; default the NREL 5 MW's: in-plane peak 0.8-1.4 Hz), high-frequency std (> 2 Hz)."""
     dt = float(res.t[1] - res.t[0])
     out = {}
     ranges = bands or {"bands": BANDS_HZ, "peaks": PEAK_RANGES_HZ}
@@ -243,6 +244,16 @@ def _frequency_gap_finding(freqs: dict, rpm: float, zeta: float = NREL_BLADE_DAM
     return {"name": "frequency_gap_vs_bandwidth", "value": gap, "unit": "Hz",
             "text": f"in-plane mode at {rpm:g} rpm: reduced {fr:.4f} Hz, multibody {fm:.4f} Hz (the reduced model is "
                     f"{abs(1e3 * gap):.1f} mHz, {abs(100 * (fr / fm - 1)):.2f} % {side}); the gap is {effect}"}
+
+
+def _response_checks(prefix: str, red, mb, Mr: dict, Mm: dict, note: str) -> list[Check]:
+    """Blade 1's tip: in-plane std and correlation, out-of-plane std, reduced vs multibody."""
+    return [_rel(f"{prefix}.in_plane_std", Mr["in_plane"]["std"], Mm["in_plane"]["std"], "std_in_plane", "m",
+                 note + "reduced (value) vs multibody (reference), blade 1"),
+            _min(f"{prefix}.in_plane_correlation", _corr(red.dof("q1_in"), mb.dof("q1_in")), "correlation", "-",
+                 note + "blade 1 in-plane tip, reduced vs multibody", ref=1.0),
+            _rel(f"{prefix}.out_of_plane_std", Mr["out_of_plane"]["std"], Mm["out_of_plane"]["std"], "std_out_of_plane",
+                 "m", note.rstrip("; "))]
 
 
 def _aero_neglect_findings(metrics: dict) -> list[dict]:
@@ -382,8 +393,13 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
 
     mbo = mb_options or MultibodyOptions()
     t_start = time.perf_counter()
-    plan = replace(plan, bands=bands_for(turbine, plan.rpm))
     nrel = getattr(turbine.operating, "name", "") == "NREL 5 MW"
+    if not nrel:
+        # the Campbell speeds at the same fractions of this turbine's rated speed as 0..15 rpm of 12.1
+        scale = plan.rpm / 12.1
+        plan = replace(plan, campbell_rpm=tuple(round(r * scale, 3) for r in plan.campbell_rpm),
+                       multibody_campbell_rpm=tuple(round(r * scale, 3) for r in plan.multibody_campbell_rpm))
+    plan = replace(plan, bands=bands_for(turbine, plan.rpm))
     checks: list[Check] = []
     findings: list[dict] = []
     calibrations: list[dict] = []     # values that hold by construction: shown with their targets
@@ -527,12 +543,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         red, m_ = runs[label]["reduced"], mb
         Mr, Mm = metrics[label]["reduced"], metrics[label]["multibody"]
         pre = f"response.{label}"
-        checks.append(_rel(f"{pre}.in_plane_std", Mr["in_plane"]["std"], Mm["in_plane"]["std"], "std_in_plane", "m",
-                           "reduced (value) vs multibody (reference), blade 1"))
-        checks.append(_min(f"{pre}.in_plane_correlation", _corr(red.dof("q1_in"), m_.dof("q1_in")), "correlation", "-",
-                           "blade 1 in-plane tip, reduced vs multibody", ref=1.0))
-        checks.append(_rel(f"{pre}.out_of_plane_std", Mr["out_of_plane"]["std"], Mm["out_of_plane"]["std"],
-                           "std_out_of_plane", "m"))
+        checks.extend(_response_checks(pre, red, m_, Mr, Mm, ""))
         if label == "none":
             for model, M_ in (("reduced", Mr), ("multibody", Mm)):
                 checks.append(_min(f"{pre}.in_plane_mean_toward_leading_edge.{model}", M_["in_plane"]["mean"],
@@ -560,13 +571,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         if "reduced_two_way" in runs[label] and not runs[label]["reduced_two_way"].failed:
             r2, m2 = runs[label]["reduced_two_way"], runs[label]["multibody_two_way"]
             R2, M2 = metrics[label]["reduced_two_way"], metrics[label]["multibody_two_way"]
-            p2 = f"response.two_way.{label}"
-            checks.append(_rel(f"{p2}.in_plane_std", R2["in_plane"]["std"], M2["in_plane"]["std"], "std_in_plane", "m",
-                               "two-way aerodynamics; reduced (value) vs multibody (reference), blade 1"))
-            checks.append(_min(f"{p2}.in_plane_correlation", _corr(r2.dof("q1_in"), m2.dof("q1_in")), "correlation", "-",
-                               "two-way aerodynamics; blade 1 in-plane tip, reduced vs multibody", ref=1.0))
-            checks.append(_rel(f"{p2}.out_of_plane_std", R2["out_of_plane"]["std"], M2["out_of_plane"]["std"],
-                               "std_out_of_plane", "m", "two-way aerodynamics"))
+            checks.extend(_response_checks(f"response.two_way.{label}", r2, m2, R2, M2, "two-way aerodynamics; "))
             metrics[label]["correlation_two_way"] = {"in_plane": _corr(r2.dof("q1_in"), m2.dof("q1_in")),
                                                      "out_of_plane": _corr(r2.dof("q1_out"), m2.dof("q1_out"))}
         if case.devices.has_dampers:

@@ -478,6 +478,9 @@ def _cmd_paper(args) -> tuple[int, dict]:
     except ValueError:
         raise ModelInputError(f"--pitch = {args.pitch!r} is not a number or 'schedule'") from None
     tb = _turbine(args)
+    if tb.operating.name != "NREL 5 MW":
+        raise ModelInputError(f"--turbine: `paper` runs the paper's cases, which are the NREL 5 MW's (12.1 rpm, its "
+                              f"blade and devices); {tb.operating.name} is not supported here (use validate or simulate)")
     mb_seeds = int(check_range("--multibody-seeds", args.multibody_seeds, 1, seeds))
     workers = _workers(args)
     out_dir = _out_dir(args)
@@ -666,7 +669,8 @@ def _build_parser() -> argparse.ArgumentParser:
     _mb_args(si)
     si.add_argument("--wind", type=float, default=12.0, help="mean hub wind [m/s]")
     si.add_argument("--ti", type=float, default=0.10)
-    si.add_argument("--pitch", type=float, default=None, help="fixed pitch [deg] (default NREL schedule)")
+    si.add_argument("--pitch", type=float, default=None,
+                    help="fixed pitch [deg] (default: the turbine's steady schedule, turbine/operating.py)")
     si.add_argument("--bts", default=None, metavar="FILE")
     si.add_argument("--allow-beyond-cut-out", action="store_true")
     si.add_argument("--allow-unstable", action="store_true", help="run a passive case the Floquet analysis calls unstable")
