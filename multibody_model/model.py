@@ -119,6 +119,7 @@ class _Driver:
         self.progress = options.progress
         self._last_pct = -1
         self.sd = asm.mbs.systemData
+        self.raw_bound = MAX_DISPLACEMENT_M + 2.0 * case.turbine.deck.tip_radius_m
         # loads: nodal forces per blade node (n_t, 3, n_nodes), out of plane and in plane
         self.FN = self.FT = None
         if case.loads is not None:
@@ -345,7 +346,8 @@ class _Driver:
             self.fail_t, self.fail_msg = t, f"NaN or Inf in the state at t = {t:.3f} s"
             return False
         x, psi, psi_dot = self.obs.state(qv, vv)
-        if np.max(np.abs(qv[self.obs.translation_index])) > MAX_DISPLACEMENT_M or np.max(np.abs(x[:12])) > MAX_DISPLACEMENT_M:
+        # the raw translations include the rotor's rigid rotation (up to the rotor diameter)
+        if np.max(np.abs(qv[self.obs.translation_index])) > self.raw_bound or np.max(np.abs(x[:12])) > MAX_DISPLACEMENT_M:
             worst = DOF_NAMES[int(np.argmax(np.abs(x[:12])))]
             self.fail_t, self.fail_msg = t, (f"|displacement| above {MAX_DISPLACEMENT_M:g} m (divergence) "
                                              f"at t = {t:.3f} s, DOF {worst}")

@@ -232,3 +232,13 @@ def test_paper_refuses_another_turbine(capsys):
     from validation.cli import main
     assert main(["paper", "--turbine", "iea15mw", "--no-multibody", "--seeds", "1"]) == 2
     assert "NREL 5 MW" in capsys.readouterr().err
+
+
+def test_iea15mw_multibody_spins_up():
+    """A 121 m rotor: the raw node translations include the rigid rotation (up to the diameter),
+    so the divergence bound must not read a half turn as a blow-up (it did: 200 m < 242 m)."""
+    tb = load_turbine("iea15mw")
+    parked = mb_frequencies(tb, 0.0, MultibodyOptions())
+    f = mb_frequencies(tb, 7.56, MultibodyOptions(), decay_s=10.0)
+    assert f["blade_out_of_plane_hz"] > parked["blade_out_of_plane_hz"]      # centrifugal stiffening
+    assert f["blade_in_plane_hz"] == pytest.approx(parked["blade_in_plane_hz"], rel=0.05)

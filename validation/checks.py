@@ -232,7 +232,8 @@ def _frequency_gap_finding(freqs: dict, rpm: float, zeta: float = NREL_BLADE_DAM
     fr, fm = freqs["reduced"]["rotating"]["blade_in_plane_hz"], freqs["multibody"]["rotating"]["blade_in_plane_hz"]
     bw = 2 * zeta * fm
     gap = fr - fm
-    side = ("higher: its assumed mode shape (paper Eq. 49) constrains the beam, a Rayleigh-Ritz stiffening"
+    side = ("higher: its one assumed mode shape per direction (paper Eq. 49 or the deck's) constrains the beam, "
+            "a Rayleigh-Ritz stiffening"
             if gap > 0 else "lower than the beam's")
     if abs(gap) > bw:
         effect = (f"larger than the half-power bandwidth {1e3 * bw:.1f} mHz at the structural damping ratio "
