@@ -116,6 +116,7 @@ def own_in_plane_rad_s(tb, rpm: float) -> float:
 
 
 def devices_for(tb, o: RunOptions):
+    o = for_turbine(tb, o)
     kw = dict(mass_ratio=o.mass_ratio, location_fraction=o.location_fraction,
               rotation_corrected=o.rotation_corrected, rpm=o.rpm, cable_tension_n=o.tension_n or 1.0,
               stroke_limit_m=o.stroke_limit_m, force_limit_n=o.force_limit_n)
