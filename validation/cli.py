@@ -690,7 +690,7 @@ def _build_parser() -> argparse.ArgumentParser:
     va = sub.add_parser("validate", help="cross-check the reduced model against the multibody model")
     _common(va, seed=True)
     _mb_args(va)
-    va.add_argument("--quick", action="store_true", help="60 s runs of none / tmd / ccatmd200, one-way and two-way (about 50 s on two cores)")
+    va.add_argument("--quick", action="store_true", help="60 s runs of none / tmd / ccatmd200, one-way and two-way (about 70 s on two cores)")
     va.add_argument("--duration", type=float, default=None, help="simulated time per run [s] (default 600, quick 60)")
     va.add_argument("--out", default="ccatmd-validate", metavar="DIR", help="folder for report.md, validate.rrd, figures")
     va.add_argument("--quiet", action="store_true", help="no progress on stderr")
