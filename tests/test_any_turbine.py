@@ -242,3 +242,60 @@ def test_iea15mw_multibody_spins_up():
     f = mb_frequencies(tb, 7.56, MultibodyOptions(), decay_s=10.0)
     assert f["blade_out_of_plane_hz"] > parked["blade_out_of_plane_hz"]      # centrifugal stiffening
     assert f["blade_in_plane_hz"] == pytest.approx(parked["blade_in_plane_hz"], rel=0.05)
+
+
+def _cp_table():
+    """The IEA 15 MW's Cp and Ct over (TSR, pitch) from its ROSCO table (Cp_Ct_Cq.IEA15MW.txt)."""
+    lines = (ROOT / "turbine/data/iea15mw/IEA-15-240-RWT/Cp_Ct_Cq.IEA15MW.txt").read_text().splitlines()
+    after = lambda key: next(i for i, s in enumerate(lines) if key in s)
+    pitch = np.array(lines[after("Pitch angle vector") + 1].split(), float)
+    tsr = np.array(lines[after("TSR vector") + 1].split(), float)
+
+    def matrix(key):
+        rows, j = [], after(key) + 1
+        while len(rows) < tsr.size:
+            if lines[j].strip():
+                rows.append(np.array(lines[j].split(), float))
+            j += 1
+        return np.array(rows)
+    return tsr, pitch, matrix("Power coefficient"), matrix("Thrust coefficient")
+
+
+@pytest.mark.parametrize("tsr,pitch", [(7.0, 0.0), (7.0, 5.0), (8.0, 0.0), (8.0, 2.0), (8.0, 5.0), (9.0, 5.0)])
+def test_iea15mw_bem_against_its_cp_ct_table(tsr, pitch):
+    """Our BEM with the deck's 4 deg cone and 6 deg tilt against the IEA's ROSCO Cp/Ct table: within
+    5 % (issue 14) at these points. Not at the design point TSR 9, pitch 0 (+7 %) nor TSR 10 (+15 %):
+    the table's model has the blade's 4 m pre-bend, ours a straight blade (README)."""
+    from turbine.bem import steady_rotor
+    from turbine.loads import aero_for
+    t, p, cp, ct = _cp_table()
+    i, j = int(np.argmin(abs(t - tsr))), int(np.argmin(abs(p - pitch)))
+    assert t[i] == tsr and p[j] == pitch
+    tb = load_turbine("iea15mw")
+    aero = aero_for(tb)
+    rpm = tsr * 10.0 / aero.tip_radius_m * 30 / math.pi
+    r = steady_rotor(aero, 10.0, rpm, pitch, precone_deg=-tb.deck.precone_deg, tilt_deg=-tb.deck.shaft_tilt_deg)
+    assert r["cp"] == pytest.approx(cp[i, j], rel=0.05)
+    assert r["ct"] == pytest.approx(ct[i, j], rel=0.05)
+
+
+def test_cli_runs_and_validates_on_the_iea15mw(capsys, tmp_path):
+    """Every computing command once on the IEA 15 MW, short: simulate with every device (reduced),
+    the multibody briefly, stability, validate --quick on 20 s records."""
+    import json
+    from validation.cli import main
+    for dev in ("none", "tmd", "atmd", "ccatmd"):
+        assert main(["simulate", "--turbine", "iea15mw", "--device", dev, "--duration", "20", "--json"]) == 0, dev
+        out = json.loads(capsys.readouterr().out)
+        assert out["rpm"] == 7.56 and out["stroke_limit_m"] == pytest.approx(1.59, abs=0.01)
+    assert main(["simulate", "--turbine", "iea15mw", "--model", "multibody", "--device", "tmd", "--duration", "10",
+                 "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["model"] == "multibody"
+    assert main(["stability", "--turbine", "iea15mw", "--device", "tmd", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["stable"] is True
+    code = main(["validate", "--turbine", "iea15mw", "--quick", "--duration", "20", "--out", str(tmp_path / "v"),
+                 "--quiet", "--json"])
+    v = json.loads(capsys.readouterr().out)
+    assert code in (0, 1) and (tmp_path / "v" / "report.md").is_file()
+    assert not any(c["name"].startswith("frequency.reduced.parked.blade") for c in v["checks"])   # no paper Table 1
+    assert any(f["name"] == "turbine.not_the_papers" for f in v["findings"])
