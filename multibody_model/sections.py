@@ -56,6 +56,7 @@ m EI / EA about each bending axis (negligible for the first modes: Euler-Bernoul
 reduced model). A blade of other proportions should bring a BeamDyn deck."""
 
 SECTION_SOURCES = ("auto", "beamdyn", "report", "elastodyn")
+_WARNED: set = set()
 
 
 @dataclass(frozen=True)
@@ -193,7 +194,9 @@ def _from_elastodyn(turbine, x, flap_hz, edge_hz) -> BladeBeamSections:
     note = (f"sections from the ElastoDyn blade alone; defaults for what it lacks (multibody_model/sections.py "
             f"ELASTODYN_DEFAULTS): EA = {d['ea_over_ei_flap_per_m2']:g}/m^2 x EI_flap, GJ = {d['gj_over_ei_flap']:g} "
             f"EI_flap (the NREL 5 MW's median ratios), GA = {d['ga_over_ea']:g} EA, rotary inertia m EI/EA")
-    print(f"ccatmd: warning: {note}", file=sys.stderr)
+    if str(deck.path) not in _WARNED:          # once per blade deck and process
+        _WARNED.add(str(deck.path))
+        print(f"ccatmd: warning: {note}", file=sys.stderr)
     return BladeBeamSections(x, np.interp(x, xs, deck.structural_twist_rad), mass, K,
                              _diag_inertia(mass * K[:, 4, 4] / ea, mass * K[:, 5, 5] / ea), df, de, dt, "elastodyn",
                              (note,))
