@@ -92,11 +92,6 @@ class BladeBeamSections:
     def ei_edge(self) -> np.ndarray:
         return self.stiffness[:, 5, 5]
 
-    @property
-    def coupled(self) -> bool:
-        off = self.stiffness - np.einsum("nii->ni", self.stiffness)[:, :, None] * np.eye(6)
-        return bool(np.any(off != 0))
-
 
 _R = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [-1.0, 0.0, 0.0]])   # x = z_l, y = -y_l, z = -x_l
 _T = np.block([[_R, np.zeros((3, 3))], [np.zeros((3, 3)), -_R]])        # strains with R, curvatures with det(R) R

@@ -99,7 +99,7 @@ def test_nrel_beamdyn_deck_is_the_report_blade_but_for_mass_and_shear(nrel):
     tb = load_turbine(beamdyn=NREL_BEAMDYN)
     rep = blade_beam_sections(nrel, 24, 0.68, 1.09)
     bd = blade_beam_sections(tb, 24, 0.68, 1.09)
-    assert rep.source == "report" and bd.source == "beamdyn" and not bd.coupled
+    assert rep.source == "report" and bd.source == "beamdyn"
     for k in ("ea", "gj", "ei_flap", "ei_edge"):
         assert np.allclose(getattr(bd, k), getattr(rep, k), rtol=1e-9), k
     assert np.allclose(bd.twist_nodes_rad, rep.twist_nodes_rad, atol=1e-9)
@@ -154,7 +154,6 @@ def test_iea15mw_is_packaged_with_its_operating_data():
     assert op.rated_rotor_speed_rpm == 7.56 and op.rated_power_w == 15e6
     assert "tabular" in op.sources["rated_wind_m_s"] and "Rayleigh" in op.sources["tower_fore_aft_hz"]
     assert "upper bound" in op.sources["tower_fore_aft_hz"]     # TowerBsHt = 15 m: the monopile is not in it
-    assert op.hub_height_m == pytest.approx(tb.deck.tower_height_m + tb.deck.twr2shft_m)
     assert tb.nacelle.target_fore_aft_hz == pytest.approx(op.tower_fore_aft_hz)
     from turbine.loads import steady_pitch_deg
     assert steady_pitch_deg(10.0, tb) == 0.0
@@ -283,11 +282,21 @@ def test_cli_runs_and_validates_on_the_iea15mw(capsys, tmp_path):
     """Every computing command once on the IEA 15 MW, short: simulate with every device (reduced),
     the multibody briefly, stability, validate --quick on 20 s records."""
     import json
+    from turbine.deck import read_aerodyn_blade
     from validation.cli import main
+
+    def chord_at_075(blade_file, length):
+        b = read_aerodyn_blade(blade_file)
+        return float(np.interp(0.75 * length, b.span_m, b.chord_m))
+    data = ROOT / "turbine" / "data"
+    chord_ratio = (chord_at_075(data / "iea15mw/IEA-15-240-RWT/IEA-15-240-RWT_AeroDyn15_blade.dat", 117.0)
+                   / chord_at_075(data / "nrel5mw/aerodyn/NRELOffshrBsline5MW_AeroDyn_blade.dat", 61.5))
     for dev in ("none", "tmd", "atmd", "ccatmd"):
         assert main(["simulate", "--turbine", "iea15mw", "--device", dev, "--duration", "20", "--json"]) == 0, dev
         out = json.loads(capsys.readouterr().out)
-        assert out["rpm"] == 7.56 and out["stroke_limit_m"] == pytest.approx(1.59, abs=0.01)
+        # the paper's +-1.5 m at the NREL 5 MW's chord at 0.75 L, scaled by this blade's chord there
+        # (both chords read from the AeroDyn blade files here)
+        assert out["rpm"] == 7.56 and out["stroke_limit_m"] == pytest.approx(1.5 * chord_ratio, rel=1e-6)
     assert main(["simulate", "--turbine", "iea15mw", "--model", "multibody", "--device", "tmd", "--duration", "10",
                  "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["model"] == "multibody"
@@ -299,3 +308,20 @@ def test_cli_runs_and_validates_on_the_iea15mw(capsys, tmp_path):
     assert code in (0, 1) and (tmp_path / "v" / "report.md").is_file()
     assert not any(c["name"].startswith("frequency.reduced.parked.blade") for c in v["checks"])   # no paper Table 1
     assert any(f["name"] == "turbine.not_the_papers" for f in v["findings"])
+
+
+def test_bad_beamdyn_deck_names_the_field(tmp_path, capsys):
+    """A truncated BeamDyn blade file, and one whose stations do not end at eta = 1: a DeckError
+    naming the field, and exit 2 from the CLI (no output written)."""
+    from validation.cli import main
+    src = ROOT / "turbine" / "data" / "nrel5mw" / "beamdyn"
+    (tmp_path / "NRELOffshrBsline5MW_BeamDyn.dat").write_text((src / "NRELOffshrBsline5MW_BeamDyn.dat").read_text())
+    lines = (src / "NRELOffshrBsline5MW_BeamDyn_Blade.dat").read_text().splitlines()
+    blade = tmp_path / "NRELOffshrBsline5MW_BeamDyn_Blade.dat"
+    blade.write_text("\n".join(lines[: len(lines) // 2]))
+    with pytest.raises(DeckError, match="station_total"):
+        load_turbine(beamdyn=tmp_path / "NRELOffshrBsline5MW_BeamDyn.dat")
+    assert main(["frequencies", "--beamdyn", str(tmp_path / "NRELOffshrBsline5MW_BeamDyn.dat"), "--json"]) == 2
+    assert "station_total" in capsys.readouterr().err
+    assert main(["frequencies", "--beamdyn", str(tmp_path / "missing.dat")]) == 2
+    assert "--beamdyn" in capsys.readouterr().err

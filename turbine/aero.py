@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .deck import Polar, _Deck, read_aerodyn_blade, read_polar
+from .deck import Polar, _Deck, find_decks, read_aerodyn_blade, read_polar
 from .errors import DeckError
 
 __all__ = ["RotorAero", "load_rotor_aero", "find_aerodyn_main", "OPENFAST_DEFAULT_AIR_DENSITY"]
@@ -50,14 +50,7 @@ class RotorAero:
 
 def find_aerodyn_main(folder: Path) -> Path:
     """The AeroDyn 15 main file in a deck folder (the one that names ADBlFile(1))."""
-    found = []
-    for f in sorted(Path(folder).rglob("*.dat")):
-        try:
-            s = f.read_text(errors="replace")
-        except OSError:
-            continue
-        if re.search(r"\bADBlFile\(1\)", s) and re.search(r"\bAFNames\b", s):
-            found.append(f)
+    found = find_decks(folder, lambda s: re.search(r"\bADBlFile\(1\)", s) and re.search(r"\bAFNames\b", s))
     if len(found) != 1:
         raise DeckError(folder, "AeroDyn main file", f"found {len(found)} in the deck folder, need exactly one")
     return found[0]

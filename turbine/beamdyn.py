@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .deck import _Deck, _resolve
+from .deck import _Deck, _resolve, find_decks
 from .errors import DeckError
 
 __all__ = ["BeamDynBlade", "read_beamdyn", "find_beamdyn_main"]
@@ -122,14 +122,8 @@ def read_beamdyn(path) -> BeamDynBlade:
 def find_beamdyn_main(folder: Path) -> Path | None:
     """The BeamDyn main file in a folder (one that names BldFile and has a key-point table), or
     None; more than one is an error."""
-    found = []
-    for f in sorted(Path(folder).glob("*.dat")):
-        try:
-            s = f.read_text(errors="replace")
-        except OSError:
-            continue
-        if "BEAMDYN" in s[:400].upper() and re.search(r"\bkp_total\b", s) and re.search(r"\bBldFile\b", s):
-            found.append(f)
+    found = find_decks(folder, lambda s: "BEAMDYN" in s[:400].upper() and re.search(r"\bkp_total\b", s)
+                       and re.search(r"\bBldFile\b", s), recursive=False)
     if len(found) > 1:
         raise DeckError(folder, "BeamDyn main file", f"found {len(found)}, need at most one")
     return found[0] if found else None

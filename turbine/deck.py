@@ -22,7 +22,7 @@ from .errors import DeckError
 __all__ = [
     "ElastoDynMain", "ElastoDynBlade", "ElastoDynTower", "AeroDynBlade", "Polar",
     "read_elastodyn_main", "read_elastodyn_blade", "read_elastodyn_tower",
-    "read_aerodyn_blade", "read_polar", "find_elastodyn_main",
+    "read_aerodyn_blade", "read_polar", "find_elastodyn_main", "find_decks",
 ]
 
 _NUM = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eEdD][-+]?\d+)?"
@@ -268,6 +268,19 @@ def read_elastodyn_main(path) -> ElastoDynMain:
     )
 
 
+def find_decks(folder, is_it, recursive: bool = True) -> list[Path]:
+    """The .dat files under folder (or in it, recursive=False) whose text is_it(text) accepts."""
+    found = []
+    for f in sorted(Path(folder).rglob("*.dat") if recursive else Path(folder).glob("*.dat")):
+        try:
+            text = f.read_text(errors="replace")
+        except OSError:
+            continue
+        if is_it(text):
+            found.append(f)
+    return found
+
+
 def find_elastodyn_main(path) -> Path:
     """An ElastoDyn main file given itself or a folder holding exactly one."""
     p = Path(path)
@@ -275,14 +288,7 @@ def find_elastodyn_main(path) -> Path:
         return p
     if not p.is_dir():
         raise DeckError(p, "--turbine", "is neither a file nor a folder")
-    found = []
-    for f in sorted(p.rglob("*.dat")):
-        try:
-            head = f.read_text(errors="replace")[:4000]
-        except OSError:
-            continue
-        if "ELASTODYN" in head.upper() and re.search(r"\bBldFile\(?1\)?\s", head + f.read_text(errors="replace")):
-            found.append(f)
+    found = find_decks(p, lambda s: "ELASTODYN" in s[:4000].upper() and re.search(r"\bBldFile\(?1\)?\s", s))
     if len(found) != 1:
         raise DeckError(p, "--turbine", f"holds {len(found)} ElastoDyn main files, need exactly one"
                         + (f": {', '.join(map(str, found))}" if found else ""))

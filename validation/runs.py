@@ -200,10 +200,8 @@ def _check_fits_the_blade(tb, o: RunOptions):
     """The damper's stroke (one side) must fit in the chord at the damper (AeroDyn chord)."""
     if o.device == "none":
         return
-    from turbine.loads import aero_for
-    aero = aero_for(tb)
     x0 = o.location_fraction * tb.blade_length_m
-    chord = float(np.interp(x0, aero.span_m, aero.chord_m))
+    chord = _chord_at(tb, o.location_fraction)
     check_range("--stroke-limit", o.stroke_limit_m, 0.0, chord, "m", lo_open=True,
                 hint=f"the chord at the damper (x0 = {x0:.1f} m) is {chord:.2f} m")
 
