@@ -45,6 +45,8 @@ def parked_modes(turbine, options: MultibodyOptions | None = None, n_modes: int 
     # the pre-roll dashpots are not part of the structure
     for obj in asm.preroll_dashpots + asm.preroll_hub_dashpots:
         asm.mbs.SetObjectParameter(obj, "activeConnector", False)
+    if asm.floating:
+        asm.set_tip_damping(0.0)
     vals, vecs = asm.mbs.ComputeODE2Eigenvalues(quiet_settings(), useSparseSolver=False,
                                                 numberOfEigenvalues=0, convert2Frequencies=True)
     vals = np.asarray(vals)
@@ -55,7 +57,7 @@ def parked_modes(turbine, options: MultibodyOptions | None = None, n_modes: int 
     out = []
     for k in range(min(n_modes, vals.size)):
         v = vecs[:, k]
-        tip = v[asm.blade_coord[:, -1, :]]                 # (3, 3)
+        tip = asm.node_displacements(v)[:, -1, :]          # (3, 3)
         e = {"blade_in_plane": b.m2_in * np.sum(np.einsum("ij,ij->i", tip, ej) ** 2),
              "blade_out_of_plane": b.m2_out * np.sum(tip[:, 0] ** 2),
              "tower_side_side": nm * v[asm.hub_coord[1]] ** 2,

@@ -231,7 +231,8 @@ class _Driver:
         if self.aero is not None:
             D = self.aero.update(self.wind[k], psi, omega, f)
             self.asm.mbs.SetObjectParameter(self.asm.load_object, "dampingMatrix", D)
-        self.asm.mbs.SetObjectParameter(self.asm.load_object, "forceVector", f)
+        self.asm.mbs.SetObjectParameter(self.asm.load_object, "forceVector",
+                                        self.asm.carrier_force(f, psi - self.asm.psi_start))
 
     def _set_dampers(self, x: np.ndarray):
         """Spring, dashpot and offset of each damper for the next step: passive + collocated
@@ -300,6 +301,8 @@ class _Driver:
         self._pre_f = f
         c = f * self.asm.preroll_damping
         mbs = self.asm.mbs
+        if self.asm.floating:
+            self.asm.set_tip_damping(c)
         for obj in self.asm.preroll_dashpots:
             if f == 0.0:
                 mbs.SetObjectParameter(obj, "activeConnector", False)
@@ -347,12 +350,15 @@ class _Driver:
             return False
         x, psi, psi_dot = self.obs.state(qv, vv)
         # the raw translations include the rotor's rigid rotation (up to the rotor diameter)
-        if np.max(np.abs(qv[self.obs.translation_index])) > self.raw_bound or np.max(np.abs(x[:12])) > MAX_DISPLACEMENT_M:
+        raw = np.max(np.abs(self.obs.pv[0] - self.asm.blade_ref))
+        if raw > self.raw_bound or np.max(np.abs(x[:12])) > MAX_DISPLACEMENT_M:
             worst = DOF_NAMES[int(np.argmax(np.abs(x[:12])))]
             self.fail_t, self.fail_msg = t, (f"|displacement| above {MAX_DISPLACEMENT_M:g} m (divergence) "
                                              f"at t = {t:.3f} s, DOF {worst}")
             return False
-        tension, fc = self.obs.cables(qv, self.cable_len_ref, self.t_cab, self.opt.cable)
+        ffrf_cables = bool(self.asm.floating) and self.cable_len_ref is not None
+        tension, fc = self.obs.cables(qv, self.cable_len_ref, self.t_cab, self.opt.cable,
+                                      length_offset=self.asm.cable_length_offset(qv) if ffrf_cables else None)
         k_step = int(round(t / self.dt))
         if t > -0.5 * self.dt and k_step <= self.n:
             # record the state at the start of the step = the end of the previous one
@@ -371,6 +377,15 @@ class _Driver:
         t1 = t + self.h
         turned = self.turned(t1)
         mbs.SetObjectParameter(self.asm.hub_drive, "offset", -turned)
+        if self.asm.floating:
+            if ffrf_cables:
+                # the linear blade's missing foreshortening at the step's start; its change over the
+                # step is in set_floating_terms (linearized, implicit)
+                off = self.asm.cable_length_offset(qv)
+                for j, c in enumerate(self.asm.cables):
+                    mbs.SetObjectParameter(c, "referenceLength", float(self.cable_len_ref[j] - off[j]))
+            self.asm.set_floating_terms(qv, self.speed(t1), self.asm.psi_start + turned,
+                                        tension if self.has_d and self.asm.cables else None, -turned)
         self._set_loads(int(round(t1 / self.dt)) if t1 > 0 else 0, self.asm.psi_start + turned, self.speed(t1))
         if self.has_d:
             self._set_dampers(self.obs.modal_state(qv, vv, (x, psi, psi_dot))[0] if self.G is not None else x)
@@ -387,7 +402,7 @@ class _Driver:
         j = k // self.frame_every
         if j < self.frames_t.size:
             self.frames_t[j] = k * self.dt
-            self.frames_blades[j] = self.asm.blade_ref + qv[self.asm.blade_coord]
+            self.frames_blades[j] = self.obs.pv[0]
             if self.asm.damper_coord is not None:
                 self.frames_dampers[j] = self.asm.damper_ref + qv[self.asm.damper_coord]
 
@@ -428,8 +443,9 @@ class _Driver:
         qv = self.sd.GetODE2Coordinates(copy=False)
         vv = self.sd.GetODE2Coordinates_t(copy=False)
         if np.all(np.isfinite(qv)):
-            x, _, _ = self.obs.state(qv, vv)
-            tension, fc = self.obs.cables(qv, self.cable_len_ref, self.t_cab, self.opt.cable)
+            x, _, _ = self.obs.state(qv, vv)      # sets obs.pv for the cables and the frame
+            off = self.asm.cable_length_offset(qv) if self.asm.floating and self.cable_len_ref is not None else None
+            tension, fc = self.obs.cables(qv, self.cable_len_ref, self.t_cab, self.opt.cable, length_offset=off)
             self._record(self.n, x, tension, fc)
             if self.n % self.frame_every == 0:
                 self._frame(self.n, qv)

@@ -25,18 +25,14 @@ _TWO_PI_3 = 2 * np.pi / 3
 class Observer:
     def __init__(self, asm: Assembly):
         self.asm = asm
-        self.tip = asm.blade_coord[:, -1, :]                  # (3, 3)
-        self.tip_ref = asm.blade_ref[:, -1, :]
         self.h = asm.hub_coord
         self.has_d = asm.damper_coord is not None
+        self.k0 = asm.damper_node_index
         if self.has_d:
-            k = asm.damper_node_index
-            self.x0 = asm.blade_coord[:, k, :]
-            self.x0_ref = asm.blade_ref[:, k, :]
             self.dmp = asm.damper_coord
             self.dmp_ref = asm.damper_ref
             self.nd = asm.nacelle_damper_coord
-        self.translation_index = np.concatenate([asm.blade_coord.ravel(), self.h[:3]])
+        self.pv = None          # (positions, velocities) of the blade nodes at the last state()
         self.offsets = np.arange(3) * _TWO_PI_3
         self.w_in = self.w_out = None
         self._psi_cached = None
@@ -56,9 +52,9 @@ class Observer:
         ei, ej = self.frames(psi)
         ph = qv[self.h[:3]]
         vh = vv[self.h[:3]]
-        bc = self.asm.blade_coord
-        r = self.asm.blade_ref + qv[bc] - ph                 # (3, n, 3)
-        v = vv[bc] - vh
+        P, V = self.pv if base is not None else self.asm.blade_positions(qv, vv)
+        r = P - ph                                           # (3, n, 3)
+        v = V - vh
         rin = np.einsum("bnj,bj->bn", r, ej)
         vin = np.einsum("bnj,bj->bn", v, ej) - psi_dot * np.einsum("bnj,bj->bn", r, ei)
         x[[0, 2, 4]] = rin @ self.w_in
@@ -89,8 +85,9 @@ class Observer:
         ei, ej = self.frames(psi)
         ph = qv[self.h[:3]]
         vh = vv[self.h[:3]]
-        rt = self.tip_ref + qv[self.tip] - ph
-        vt = vv[self.tip] - vh
+        P, V = self.pv = self.asm.blade_positions(qv, vv)
+        rt = P[:, -1] - ph
+        vt = V[:, -1] - vh
         x = np.zeros(24)
         q_in = np.einsum("ij,ij->i", rt, ej)
         v_in = np.einsum("ij,ij->i", vt, ej) - psi_dot * np.einsum("ij,ij->i", rt, ei)
@@ -101,24 +98,28 @@ class Observer:
         x[6], x[11] = ph[1], ph[0]
         x[18], x[23] = vh[1], vh[0]
         if self.has_d:
-            rd = self.dmp_ref + qv[self.dmp] - self.x0_ref - qv[self.x0]
-            vd = vv[self.dmp] - vv[self.x0]
+            rd = self.dmp_ref + qv[self.dmp] - P[:, self.k0]
+            vd = vv[self.dmp] - V[:, self.k0]
             x[[1, 3, 5]] = np.einsum("ij,ij->i", rd, ej)
             x[[13, 15, 17]] = np.einsum("ij,ij->i", vd, ej) - psi_dot * np.einsum("ij,ij->i", rd, ei)
             x[7] = qv[self.nd] - ph[1]
             x[19] = vv[self.nd] - vh[1]
         return x, psi, psi_dot
 
-    def cables(self, qv, len_ref, t_cab, kind):
-        """Tension (3,) [N] and the cable's force on each damper along -d (3,) [N]."""
+    def cables(self, qv, len_ref, t_cab, kind, positions=None, length_offset=None):
+        """Tension (3,) [N] and the cable's force on each damper along -d (3,) [N]; positions:
+        the blade nodes' (default: those of the last state(), which must be of this qv);
+        length_offset (3,) [m]: added to the straight-line lengths (Assembly.cable_length_offset)."""
         if not self.has_d or not self.asm.cables:
             return np.zeros(3), np.zeros(3)
         psi = self.asm.psi_start - qv[self.h[3]]
         _, ej = self.frames(psi)
-        span = self.tip_ref + qv[self.tip] - self.dmp_ref - qv[self.dmp]
+        P = positions if positions is not None else self.pv[0]
+        span = P[:, -1] - self.dmp_ref - qv[self.dmp]
         length = np.linalg.norm(span, axis=1)
         if kind == "steel":
-            tension = self.asm.cable_stiffness_n_m * (length - len_ref)
+            off = 0.0 if length_offset is None else length_offset
+            tension = self.asm.cable_stiffness_n_m * (length + off - len_ref)
         else:
             tension = np.asarray(t_cab, dtype=float).copy()
         fc = -tension * np.einsum("ij,ij->i", span / length[:, None], ej)

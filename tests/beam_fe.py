@@ -153,3 +153,41 @@ def galerkin_tip_deflection(x_st, ei_edge_st, ei_flap_st, twist_st, phi_in, phi_
         f = M @ a
     q = np.linalg.solve(P.T @ K @ P, P.T @ f)
     return q[0] * phi_in(xs[-1]), q[1] * phi_out(xs[-1])
+
+
+def blade_frequencies_with_point_mass(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, mass_kg, x_mass_m, n_el=120,
+                                      omega=0.0, hub_radius=0.0):
+    """First out-of-plane frequency [Hz] of the clamped blade carrying a point mass [kg] at
+    x_mass_m (on the nearest node; translational inertia both ways): in rotation its centrifugal
+    force m Omega^2 (R + x) tensions the blade inboard of it (geometric stiffness) and it softens
+    in plane by -m Omega^2."""
+    K, M = _assemble(x_st, mu_st, ei_edge_st, ei_flap_st, twist_st, n_el, omega, hub_radius)
+    L = x_st[-1]
+    xs = np.linspace(0, L, n_el + 1)
+    k0 = int(np.argmin(np.abs(xs - x_mass_m)))
+    M[4 * k0, 4 * k0] += mass_kg
+    M[4 * k0 + 2, 4 * k0 + 2] += mass_kg
+    if omega:
+        F = mass_kg * omega**2 * (hub_radius + xs[k0])
+        gp, gw = np.polynomial.legendre.leggauss(3)
+        gp, gw = 0.5 * (gp + 1), 0.5 * gw
+        for e in range(k0):
+            le = xs[e + 1] - xs[e]
+            idx = np.r_[4 * e:4 * e + 8]
+            Ke = np.zeros((8, 8))
+            for g, wgt in zip(gp, gw):
+                _, dN, _ = _hermite(g, le)
+                Gv = np.zeros(8)
+                Gw = np.zeros(8)
+                Gv[[0, 1, 4, 5]] = dN
+                Gw[[2, 3, 6, 7]] = dN
+                Ke += wgt * le * F * (np.outer(Gv, Gv) + np.outer(Gw, Gw))
+            K[np.ix_(idx, idx)] += Ke
+        K[4 * k0, 4 * k0] -= mass_kg * omega**2
+    free = np.arange(4, K.shape[0])
+    w2, V = eigh(K[np.ix_(free, free)], M[np.ix_(free, free)])
+    for k in range(w2.size):
+        v = V[:, k]
+        if np.sum(v[2::4] ** 2) > np.sum(v[0::4] ** 2):
+            return float(np.sqrt(w2[k]) / (2 * np.pi))
+    raise ValueError("no out-of-plane mode")

@@ -51,6 +51,12 @@ TOLERANCES = {
     "damping_linearized": (0.10, "the collective edge / flap modes' free-decay damping ratio (12 m/s, two-way) within "
                                  "10 % of structural + linearized BEM damping (the reduced model's damped eigenvalues)",
                            "issue 12"),
+    "formulation_frequency": (0.001, "the floating-frame blade's blade frequencies within 0.1 % of the geometrically "
+                                     "exact beam's (same sections, same grid)", "issue 13"),
+    "formulation_correlation": (0.999, "the floating-frame blade's time series against the geometrically exact beam's "
+                                       "under identical loads (blade 1)", "issue 13"),
+    "formulation_std": (0.005, "the floating-frame blade's std within 0.5 % of the geometrically exact beam's",
+                        "issue 13"),
     "mean_in_plane_sign": (0.0, "thrust and pT both push the tip toward the leading edge (turbine/frames.py), so the "
                                 "mean in-plane deflection is positive", "issue 11"),
 }
@@ -338,6 +344,64 @@ def _damping_finding(damping: dict, plan) -> dict:
                       f"{fc['multibody_unloaded'][0]:+.3f} at {fc['multibody_unloaded'][1]:.0f} deg"}
 
 
+FORMULATION_CASES = ("none", "tmd", "ccatmd200")
+"""The cases run with both multibody blade formulations (one-way: the floating-frame blade has no
+two-way aerodynamics)."""
+
+
+def _formulation_checks(plan, freqs: dict, mb_out: dict, labels) -> tuple[list, dict, dict]:
+    """The floating-frame blade (value) against the geometrically exact one (reference): blade
+    frequencies parked and rotating, blade 1's tip responses and cable tension under identical
+    loads; and the wall time of each run."""
+    checks, detail = [], {"frequencies": {}, "runs": {}}
+    for state, rpm in (("parked", 0.0), ("rotating", plan.rpm)):
+        f_ff, f_ge = mb_out[("frequencies_ffrf", rpm)], freqs["multibody"][state]
+        for k in ("blade_in_plane_hz", "blade_out_of_plane_hz"):
+            checks.append(_rel(f"frequency.ffrf_vs_ge.{state}.{k[:-3]}", f_ff[k], f_ge[k], "formulation_frequency", "Hz",
+                               "floating-frame (value) vs geometrically exact (reference)"
+                               + (", free decays" if rpm else ", eigenvalues")))
+            detail["frequencies"].setdefault(state, {})[k] = {"ffrf": f_ff[k], "ge": f_ge[k]}
+    walls = []
+    for label in labels:
+        ge, ff = mb_out[("run", label)], mb_out[("run_ffrf", label)]
+        if ge.failed or ff.failed:
+            checks.append(Check(f"run.{label}.multibody_ffrf_completes", float(not ff.failed), 1.0, 1.0, not ff.failed,
+                                "min", "", "a run must complete", ff.message))
+            continue
+        row = {"wall_s": {"ge": ge.meta["wall_s"], "ffrf": ff.meta["wall_s"]}}
+        walls.append(ge.meta["wall_s"] / ff.meta["wall_s"])
+        for key, name in (("in_plane", "q1_in"), ("out_of_plane", "q1_out")):
+            a, b = ge.dof(name), ff.dof(name)
+            row[key] = {"correlation": _corr(b, a), "std_ge": float(np.std(a)), "std_ffrf": float(np.std(b))}
+            checks.append(_min(f"response.ffrf_vs_ge.{label}.{key}_correlation", row[key]["correlation"],
+                               "formulation_correlation", "-", "blade 1 tip, floating-frame vs geometrically exact",
+                               ref=1.0))
+            checks.append(_rel(f"response.ffrf_vs_ge.{label}.{key}_std", row[key]["std_ffrf"], row[key]["std_ge"],
+                               "formulation_std", "m", "blade 1 tip, floating-frame (value) vs geometrically exact"))
+        if ge.cable_tension.size and np.any(ge.cable_tension):
+            a, b = ge.cable_tension[0], ff.cable_tension[0]
+            row["tension"] = {"correlation": _corr(b, a), "std_ge": float(np.std(a)), "std_ffrf": float(np.std(b)),
+                              "mean_ge": float(np.mean(a)), "mean_ffrf": float(np.mean(b))}
+            checks.append(_min(f"cable.ffrf_vs_ge.{label}.tension_correlation", row["tension"]["correlation"],
+                               "formulation_correlation", "-", "blade 1 cable tension history", ref=1.0))
+            checks.append(_rel(f"cable.ffrf_vs_ge.{label}.tension_std", row["tension"]["std_ffrf"],
+                               row["tension"]["std_ge"], "formulation_std", "N", "blade 1 cable tension"))
+        detail["runs"][label] = row
+    ok = all(c.passed for c in checks)
+    fq = detail["frequencies"]
+    gap = max(abs(v["ffrf"] / v["ge"] - 1) for st in fq.values() for v in st.values())
+    corr = {lab: r["in_plane"]["correlation"] for lab, r in detail["runs"].items()}
+    detail["default"] = "ffrf" if ok else "ge"
+    text = (f"floating-frame blade (linear modes in the hub frame, geometric stiffness added) against the geometrically "
+            f"exact beams: blade frequencies within {100 * gap:.2f} % (parked eigenvalues, free decays at {plan.rpm:g} rpm); "
+            f"blade-1 in-plane correlation " + ", ".join(f"{lab} {c:.4f}" for lab, c in corr.items())
+            + (f"; {np.median(walls):.1f}x faster (median over the runs)" if walls else "")
+            + (". It meets issue 13's fidelity (0.1 %, 0.999, 0.5 %), so it could be the default" if ok else
+               ". It does not meet issue 13's fidelity (0.1 %, 0.999, 0.5 %) on these turbulent records, so the "
+               "geometrically exact blade stays the default and the reference"))
+    return checks, {"name": "formulation.ffrf_vs_ge", "value": gap, "unit": "-", "detail": detail, "text": text}, detail
+
+
 # --- the run --------------------------------------------------------------------------------
 @dataclass
 class ValidationPlan:
@@ -351,6 +415,7 @@ class ValidationPlan:
     ti: float = 0.10
     rpm: float = 12.1
     two_way: bool = True            # every case also with two-way aerodynamics, and the damping decays
+    formulations: bool = True       # the floating-frame blade against the geometrically exact one (issue 13)
     bands: dict | None = None       # frequency bands (bands_for); set by run_validation
 
     @classmethod
@@ -393,6 +458,10 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     from validation.runs import DESIGN_SEED_OFFSET, build_case
 
     mbo = mb_options or MultibodyOptions()
+    if mbo.blade != "ge":
+        from turbine.errors import ModelInputError
+        raise ModelInputError(f"blade = {mbo.blade!r}: validate runs the geometrically exact blade ('ge') as the "
+                              "multibody reference and checks the floating-frame one against it itself")
     t_start = time.perf_counter()
     nrel = getattr(turbine.operating, "name", "") == "NREL 5 MW"
     if not nrel:
@@ -432,6 +501,13 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         jobs[("decay_unloaded", "multibody")] = (decay_damping, ("multibody", damp_case_unloaded, damp_pred, mbo), {})
     for rpm in dict.fromkeys((plan.rpm, *plan.multibody_campbell_rpm, 0.0)):
         jobs[("frequencies", rpm)] = (mb_freq, (turbine, rpm, mbo), {})
+    ffrf_cases = [c for c in FORMULATION_CASES if c in plan.cases] if plan.formulations else []
+    if plan.formulations:
+        # the same one-way cases and frequencies with the floating-frame blade
+        for label in ffrf_cases:
+            jobs[("run_ffrf", label)] = (mb_sim, (built[label][0], replace(mbo_run, blade="ffrf")), {})
+        for rpm in (plan.rpm, 0.0):
+            jobs[("frequencies_ffrf", rpm)] = (mb_freq, (turbine, rpm, replace(mbo, blade="ffrf")), {})
     _log(f"{len(jobs)} multibody runs ({plan.duration_s:g} s cases, free decays, eigenvalues) on "
          f"{max(workers, 1)} worker(s)", verbose)
     mb_out = run_jobs(jobs, workers, progress=verbose, label="multibody")
@@ -711,6 +787,13 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                                      f"(the rest between them); std reduction per band (%, {'/'.join(b0)}): "
                                      + "; ".join(red)})
 
+    # ---- the floating-frame blade against the geometrically exact one ---------------------------
+    formulation = None
+    if plan.formulations:
+        f_checks, f_finding, formulation = _formulation_checks(plan, freqs, mb_out, ffrf_cases)
+        checks.extend(f_checks)
+        findings.append(f_finding)
+
     # ---- explanation of a frequency gap --------------------------------------------------------
     findings.append(_frequency_gap_finding(freqs, plan.rpm, turbine.deck.blades[0].edge_damping_ratio))
     if plan.duration_s < FULL_RECORD_S:
@@ -721,6 +804,6 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
                                                               "this statistic (the full plan judges it)")
     passed = all(c.passed or c.indicative for c in checks)
     return dict(checks=checks, findings=findings, calibrations=calibrations, detuning=detuning, frequencies=freqs, campbell=campbell, metrics=metrics,
-                damping=damping, multibody_sections=freqs["multibody"]["parked"].get("sections"),
+                damping=damping, formulation=formulation, multibody_sections=freqs["multibody"]["parked"].get("sections"),
                 runs=runs, loads=loads, passed=passed, wall_s=time.perf_counter() - t_start,
                 plan=asdict(plan), n_elements=mbo.n_elements, workers=max(workers, 1))

@@ -62,7 +62,8 @@ def _mb_options(args, progress: bool = False):
     n_el = getattr(args, "elements", None)
     n_el = MultibodyOptions.n_elements if n_el is None else int(check_range("--elements", n_el, 4, 400))
     return MultibodyOptions(n_elements=n_el, cable=getattr(args, "mb_cable", "steel"),
-                            sections=getattr(args, "sections", "auto"), progress=progress)
+                            sections=getattr(args, "sections", "auto"), blade=getattr(args, "blade", "ge"),
+                            progress=progress)
 
 
 def _seed(args) -> int:
@@ -377,6 +378,9 @@ def _mb_args(p):
     p.add_argument("--sections", default="auto", choices=("auto", "beamdyn", "report", "elastodyn"),
                    help="multibody blade sections: auto = the BeamDyn deck if any, else the NREL report's Table 2-1 "
                         "if it fits the deck, else ElastoDyn with stated defaults")
+    p.add_argument("--blade", default="ge", choices=("ge", "ffrf"),
+                   help="multibody blade formulation: ge = geometrically exact beams (default, the reference), "
+                        "ffrf = floating-frame reduced-order blades (faster, linear modes, one-way aerodynamics only)")
 
 
 # --- validate / paper / view ------------------------------------------------------------

@@ -105,6 +105,24 @@ def aero_lines(v: dict) -> list:
             out.append(f"| {mode} | {100 * p['structural_damping_ratio']:.3f} % | {100 * p['damping_ratio']:.3f} % | "
                        f"{100 * d['reduced'][mode]['damping_ratio']:.3f} % | {100 * d['multibody'][mode]['damping_ratio']:.3f} % | "
                        f"{'-' if un is None else f'{100 * un:.3f} %'} |")
+    fm = v.get("formulation")
+    if fm:
+        out += ["", "### The floating-frame blade against the geometrically exact one (multibody, one-way)", "",
+                "| quantity | geometrically exact | floating frame | difference |", "|---|---|---|---|"]
+        for state, fs in fm["frequencies"].items():
+            for k, x in fs.items():
+                out.append(f"| {state} {k[:-3].replace('_', ' ')} (Hz) | {x['ge']:.4f} | {x['ffrf']:.4f} | "
+                           f"{100 * (x['ffrf'] / x['ge'] - 1):+.3f} % |")
+        for label, r in fm["runs"].items():
+            for key in ("in_plane", "out_of_plane", "tension"):
+                if key in r:
+                    x = r[key]
+                    unit = "N" if key == "tension" else "m"
+                    out.append(f"| {label}: blade-1 {key.replace('_', ' ')} std ({unit}) | {x['std_ge']:.4g} | "
+                               f"{x['std_ffrf']:.4g} | {100 * (x['std_ffrf'] / x['std_ge'] - 1):+.2f} %, correlation "
+                               f"{x['correlation']:.4f} |")
+            w = r["wall_s"]
+            out.append(f"| {label}: wall time (s) | {w['ge']:.1f} | {w['ffrf']:.1f} | {w['ge'] / w['ffrf']:.2f}x faster |")
     return out
 
 

@@ -1,0 +1,184 @@
+"""The floating-frame blade (multibody_model/blade_fe.py, ffrf.py; `--blade ffrf`) against
+numbers from outside it: the uniform cantilever's closed form, an independent rotating beam FE
+(tests/beam_fe.py) with and without a point mass, and the geometrically exact blade it must
+reproduce (frequencies, free decays with the cable)."""
+import math
+
+import numpy as np
+import pytest
+from scipy.linalg import eigh
+
+from beam_fe import blade_frequencies, blade_frequencies_with_point_mass
+from multibody_model.blade_fe import axial_force_per_omega2, blade_fe
+from multibody_model.sections import BladeBeamSections
+from turbine.errors import ModelInputError
+
+L, MU, EI_FLAP, EI_EDGE, EA = 60.0, 300.0, 1.0e10, 2.5e10, 5.0e12
+R_HUB = 1.5
+BETA = (1.8751040687, 4.6940911330)      # cantilever eigenvalues beta_n L
+
+
+def _uniform(n=24):
+    k6 = np.diag([EA, 1e3 * EA, 1e3 * EA, 1e10, EI_FLAP, EI_EDGE])
+    return BladeBeamSections(x_nodes_m=np.linspace(0, L, n + 1), twist_nodes_rad=np.zeros(n + 1),
+                             mass=np.full(n, MU), stiffness=np.repeat(k6[None], n, axis=0),
+                             inertia=np.zeros((n, 3, 3)), damping_flap_s=0.0, damping_edge_s=0.0,
+                             damping_torsion_s=0.0)
+
+
+def _lowest(fe, K=None, n=6):
+    w2, V = eigh(fe.K if K is None else K, np.diag(fe.M))
+    f = np.sqrt(w2[:n]) / (2 * math.pi)
+    # flap deflects along X (coordinate 0 of each node), edge along Y
+    kind = ["flap" if np.sum(V[0::3, k] ** 2) > np.sum(V[1::3, k] ** 2) else "edge" for k in range(n)]
+    return f, kind
+
+
+def test_condensed_blade_matches_the_cantilever_closed_form():
+    """Bending frequencies of the condensed FE (lumped mass, 24 elements) against
+    (beta L)^2 / (2 pi) sqrt(EI / (mu L^4)): first modes within 0.1 %, second within 0.5 %."""
+    f, kind = _lowest(blade_fe(_uniform()))
+    for direction, ei in (("flap", EI_FLAP), ("edge", EI_EDGE)):
+        got = [x for x, k in zip(f, kind) if k == direction][:2]
+        exact = [b**2 / (2 * math.pi) * math.sqrt(ei / (MU * L**4)) for b in BETA]
+        assert got[0] == pytest.approx(exact[0], rel=1e-3)
+        assert got[1] == pytest.approx(exact[1], rel=5e-3)
+
+
+def test_centrifugal_geometric_stiffness_matches_an_independent_rotating_fe():
+    """Flap frequency of the clamped rotating uniform blade (K + Omega^2 K_G, no spin softening
+    out of plane) against tests/beam_fe.py (Hermite FE, its own N(x)) at 12.1 and 20 rpm: 0.2 %."""
+    fe = blade_fe(_uniform())
+    n_w2 = axial_force_per_omega2(fe.x_nodes_m, fe.node_mass_kg, R_HUB)
+    for rpm in (12.1, 20.0):
+        om = rpm * math.pi / 30
+        f, kind = _lowest(fe, fe.K + om**2 * fe.geometric_stiffness(n_w2))
+        ref, ref_kind = blade_frequencies(np.array([0.0, L]), np.full(2, MU), np.full(2, EI_EDGE), np.full(2, EI_FLAP),
+                                          np.zeros(2), omega=om, hub_radius=R_HUB)
+        got = next(x for x, k in zip(f, kind) if k == "flap")
+        exp = next(x for x, k in zip(ref, ref_kind) if k == "out")
+        assert got == pytest.approx(exp, rel=2e-3)
+
+
+def test_floating_blade_parked_frequencies_match_the_geometrically_exact_blade(nrel):
+    """Same sections, same grid: the two formulations' parked tower and first flap and edge
+    frequencies within 0.2 % (the geometrically exact beam's own discretisation error at 24
+    elements is 0.3-0.4 %, 24 against 48 elements)."""
+    from multibody_model.assembly import MultibodyOptions
+    from multibody_model.frequencies import parked_modes
+    ge = parked_modes(nrel, MultibodyOptions(blade="ge"), n_modes=8)
+    ff = parked_modes(nrel, MultibodyOptions(blade="ffrf"), n_modes=8)
+    for a, b in zip(ge, ff):
+        assert a["group"] == b["group"]
+        assert b["frequency_hz"] == pytest.approx(a["frequency_hz"], rel=2e-3)
+
+
+def _collective_flap_hz(nrel, blade, rpm, damper_mass):
+    from dataclasses import replace
+    from multibody_model import MultibodyOptions, simulate
+    from multibody_model.frequencies import fit_damped_frequency
+    from turbine.case import Case
+    from turbine.devices import make_devices
+    n = nrel.nacelle
+    stiff = replace(nrel, nacelle=replace(n, k_fore_aft_n_m=1e4 * n.k_fore_aft_n_m, k_side_side_n_m=1e4 * n.k_side_side_n_m))
+    d = make_devices("tmd", stiff)
+    d = replace(d, blade=tuple(replace(b, stiffness_n_m=1e8, mass_kg=damper_mass) for b in d.blade))   # slide locked
+    case = Case(stiff, d, rpm=rpm, duration_s=30, gravity=False)
+    r = simulate(case, MultibodyOptions(blade=blade, step_multiple=1, spin_up_s=8, settle_s=6),
+                 q_pulse=dict(blade_in=2e4, blade_out=2e4, duration_s=0.1, pattern=(1.0, 1.0, 1.0)))
+    sl = r.t > 0.2
+    return fit_damped_frequency(np.mean([r.dof(f"q{i}_out") for i in (1, 2, 3)], axis=0)[sl], 0.01, 0.5, 0.9)[0]
+
+
+def test_a_mass_riding_on_the_blade_stiffens_it_as_an_independent_fe_says(nrel):
+    """A 530 kg point mass at the damper's station (slide locked, nacelle made rigid): how much
+    it adds to the flap mode's centrifugal stiffening from parked to 12.1 rpm, in percentage
+    points, against beam_fe with the same point mass (its centrifugal force tensions the inner
+    blade): within 0.25 points. (Counting each blade's damper three times once gave +2.5.)"""
+    om = 12.1 * math.pi / 30
+    d = nrel.deck.blades[0]
+    x0 = 0.75 * nrel.blade_length_m
+    args = (d.span_fraction * nrel.blade_length_m, d.mass_per_length * d.adj_mass, d.edge_stiffness,
+            d.flap_stiffness, d.structural_twist_rad)
+
+    def fe_gain(m):
+        f0 = blade_frequencies_with_point_mass(*args, m, x0, omega=0.0, hub_radius=nrel.hub_radius_m)
+        f1 = blade_frequencies_with_point_mass(*args, m, x0, omega=om, hub_radius=nrel.hub_radius_m)
+        return 100 * (f1 / f0 - 1)
+
+    def mb_gain(m):
+        return 100 * (_collective_flap_hz(nrel, "ffrf", 12.1, m) / _collective_flap_hz(nrel, "ffrf", 0.0, m) - 1)
+    assert mb_gain(530.0) - mb_gain(1.0) == pytest.approx(fe_gain(530.0) - fe_gain(0.0), abs=0.25)
+
+
+def test_cable_linearization_gradients_are_those_of_the_length():
+    """The cable terms' gradients (modes, hub translation and angle, damper) against central
+    differences of the straight length plus the foreshortening, at a deformed, turned state."""
+    from multibody_model.assembly import MultibodyOptions, build_assembly
+    from multibody_model.ffrf import rotation_x
+    from turbine import load_turbine
+    from turbine.devices import make_devices
+    tb = load_turbine()
+    asm = build_assembly(tb, make_devices("ccatmd", tb, cable_tension_n=2e5), psi_start=0.3,
+                         options=MultibodyOptions(blade="ffrf"), gravity=False)
+    rng = np.random.default_rng(1)
+    qv = asm.mbs.systemData.GetODE2Coordinates().copy()
+    qv[asm.modal_coord] = rng.normal(size=asm.modal_coord.shape) * 20
+    qv[asm.hub_coord[:2]] = [0.1, -0.2]
+    qv[asm.hub_coord[3]] = -0.7
+    qv[asm.damper_coord] += rng.normal(size=(3, 3)) * 0.3
+    i = 1
+    fb = asm.floating[i]
+    nm = asm.modal_coord.shape[1]
+
+    def total(z):
+        P, _ = asm.blade_positions(z, z)
+        return np.linalg.norm(P[i, -1] - asm.damper_ref[i] - z[asm.damper_coord[i]]) + asm.cable_length_offset(z)[i]
+    idx = asm._extra_index[asm._cable_index[i]]
+    num = np.array([(total(_bump(qv, k, 1e-6)) - total(_bump(qv, k, -1e-6))) / 2e-6 for k in idx])
+    # the analytic gradient as set_floating_terms builds it
+    A = rotation_x(qv[asm.hub_coord[3]])
+    q = qv[asm.modal_coord[i]]
+    r_tip = A @ (fb.node_ref[-1] + fb.node_psi[-1] @ q)
+    e = qv[asm.hub_coord[:3]] + r_tip - asm.damper_ref[i] - qv[asm.damper_coord[i]]
+    e /= np.linalg.norm(e)
+    an = np.concatenate([fb.node_psi[-1].T @ (A.T @ e) - fb.g_outer @ q, e, [e[2] * r_tip[1] - e[1] * r_tip[2]], -e])
+    assert np.allclose(an, num, atol=1e-7 * np.abs(num).max())
+
+
+def _bump(v, k, h):
+    w = v.copy()
+    w[k] += h
+    return w
+
+
+@pytest.mark.parametrize("device", ["tmd", "ccatmd"])
+def test_free_decays_at_rated_speed_match_the_geometrically_exact_blade(nrel, device):
+    """12.1 rpm, no gravity or wind, a tip pulse of a different size on each blade (collective
+    and cyclic modes), the steel cable: blade 1's in-plane and out-of-plane tip and its damper
+    over 10 s correlate >= 0.999 with the geometrically exact blade's (issue 13's fidelity)."""
+    from multibody_model import MultibodyOptions, simulate
+    from turbine.case import Case
+    from turbine.devices import make_devices
+    kw = dict(cable_tension_n=2e5) if device == "ccatmd" else {}
+    case = Case(nrel, make_devices(device, nrel, **kw), rpm=12.1, duration_s=10, gravity=False)
+    pulse = dict(blade_in=2e4, blade_out=2e4, duration_s=0.1, pattern=(1.0, 0.4, -0.7))
+    ge = simulate(case, MultibodyOptions(blade="ge"), q_pulse=pulse)
+    ff = simulate(case, MultibodyOptions(blade="ffrf"), q_pulse=pulse)
+    assert not ge.failed and not ff.failed
+    for name in ("q1_in", "q1_out", "d1"):
+        assert np.corrcoef(ge.dof(name), ff.dof(name))[0, 1] >= 0.999, name
+
+
+def test_floating_blade_refuses_two_way_aerodynamics_and_validate_keeps_the_reference(nrel):
+    from dataclasses import replace
+    from multibody_model import MultibodyOptions, simulate
+    from validation.checks import ValidationPlan, run_validation
+    from validation.runs import RunOptions, build_case
+    case, _, _ = build_case(nrel, RunOptions(device="none", duration_s=10))
+    with pytest.raises(ModelInputError, match="one-way"):
+        simulate(replace(case, aero="two-way"), MultibodyOptions(blade="ffrf"))
+    with pytest.raises(ModelInputError, match="blade = 'ffrf'"):
+        run_validation(nrel, ValidationPlan.quick(), MultibodyOptions(blade="ffrf"), verbose=False)
+    with pytest.raises(ModelInputError, match="blade = 'xyz'"):
+        MultibodyOptions(blade="xyz")
