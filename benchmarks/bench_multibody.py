@@ -8,8 +8,9 @@ Each configuration runs in its own fresh process, one after the other:
 - today_settings: this code with today's settings (Exudyn's checked build, the load carrier's
   numerical Jacobian, a 0.01 s step, Newton 1e-4 / 0.1): the fidelity reference (same physics);
 - new: this code's defaults (fast build, declared zero Jacobian, 0.02 s step, Newton 3e-4 / 0.3);
-- new_checked: the defaults in the checked build, for Exudyn's timers (the fast build has none).
-Run:  python benchmarks/bench_multibody.py [--duration S] [--json FILE] [--skip-commit]
+- new_checked: the defaults in the checked build, for Exudyn's timers (the fast build has none);
+- new_ffrf: the defaults with the floating-frame blade (--blade ffrf), fast build.
+Run:  python benchmarks/bench_multibody.py [--duration S] [--json FILE] [--skip-commit] [--device ccatmd|tmd|none]
 """
 from __future__ import annotations
 
@@ -34,7 +35,7 @@ from turbine import load_turbine
 from validation.runs import RunOptions, build_case
 cfg = json.loads(sys.argv[1])
 tb = load_turbine()
-case, _, _ = build_case(tb, RunOptions(device="ccatmd", tension_n=200e3, cable="consistent",
+case, _, _ = build_case(tb, RunOptions(device=cfg.get("device", "ccatmd"), tension_n=200e3, cable="consistent",
                                        duration_s=cfg["duration"]))
 opt = MultibodyOptions(**cfg.get("options", {}))
 t0 = time.perf_counter()
@@ -42,10 +43,11 @@ r = simulate(case, opt)
 wall = time.perf_counter() - t0
 assert not r.failed, r.message
 s = r.meta["solver"]
-np.savez(cfg["npz"], q1_in=r.dof("q1_in"), d1=r.dof("d1"), tension=r.cable_tension[0])
+np.savez(cfg["npz"], q1_in=r.dof("q1_in"), q1_out=r.dof("q1_out"),
+         d1=r.dof("d1") if "d1" in r.dof_names else np.zeros(1), tension=r.cable_tension[0])
 print(json.dumps(dict(wall_s=wall, steps=s["steps"], newton_iterations=s["newton_iterations"],
                       jacobians=s["jacobians"], timers_s=s["time_s"], build=r.meta.get("exudyn_build", "checked"),
-                      solver_step_s=r.meta.get("solver_step_s", case.dt_s))))
+                      solver_step_s=r.meta.get("solver_step_s", case.dt_s), step_fallback=r.meta.get("step_fallback"))))
 """
 
 TODAY_SETTINGS = dict(load_jacobian="numerical", step_multiple=1, newton_rel_tol=1e-4, newton_abs_tol=1e-1)
@@ -67,12 +69,17 @@ def main():
     ap.add_argument("--json", default=None)
     ap.add_argument("--skip-commit", action="store_true", help="do not time the checked-out commit of today")
     ap.add_argument("--baseline-commit", default=BASELINE_COMMIT)
+    ap.add_argument("--device", default="ccatmd", choices=("ccatmd", "tmd", "none"))
+    ap.add_argument("--skip-checked", action="store_true", help="do not run the checked build (timers)")
     a = ap.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="ccatmd-bench-"))
     runs = {}
     plan = [("today_settings", ROOT, dict(options=TODAY_SETTINGS), False),
             ("new", ROOT, dict(options={}), True),
-            ("new_checked", ROOT, dict(options={}), False)]
+            ("new_checked", ROOT, dict(options={}), False),
+            ("new_ffrf", ROOT, dict(options={"blade": "ffrf"}), True)]
+    if a.skip_checked:
+        plan = [p for p in plan if p[0] != "new_checked"]
     wt = None
     if not a.skip_commit:
         wt = tmp / "baseline"
@@ -81,7 +88,7 @@ def main():
         plan.insert(0, ("today_commit", wt, dict(options={}), False))
     try:
         for name, path, cfg, fast in plan:
-            cfg = dict(cfg, duration=a.duration, npz=str(tmp / f"{name}.npz"))
+            cfg = dict(cfg, duration=a.duration, npz=str(tmp / f"{name}.npz"), device=a.device)
             runs[name] = _run(path, cfg, fast)
             print(f"{name}: {runs[name]['wall_s']:.1f} s", file=sys.stderr, flush=True)
     finally:
@@ -89,19 +96,30 @@ def main():
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)], capture_output=True)
     ref = np.load(tmp / "today_settings.npz")
     new = np.load(tmp / "new.npz")
-    fid = {k: dict(correlation=float(np.corrcoef(ref[k], new[k])[0, 1]), std_ratio=float(np.std(new[k]) / np.std(ref[k])))
-           for k in ("q1_in", "d1", "tension")}
+    keys = [k for k in ("q1_in", "q1_out", "d1", "tension") if np.std(ref[k]) > 0]
+
+    def fidelity(x):
+        return {k: dict(correlation=float(np.corrcoef(ref[k], x[k])[0, 1]), std_ratio=float(np.std(x[k]) / np.std(ref[k])))
+                for k in keys}
+    fid = fidelity(new)
+    fid_ffrf = fidelity(np.load(tmp / "new_ffrf.npz"))
     base = runs.get("today_commit", runs["today_settings"])["wall_s"]
     out = dict(machine=f"{platform.node()} {platform.processor() or platform.machine()} ({os.cpu_count()} cores)",
                date=time.strftime("%Y-%m-%d %H:%M"), duration_s=a.duration, runs=runs,
                speedup_vs_today_commit=(runs["today_commit"]["wall_s"] / runs["new"]["wall_s"]) if "today_commit" in runs else None,
                speedup_vs_today_settings=runs["today_settings"]["wall_s"] / runs["new"]["wall_s"],
                real_time_factor_new=a.duration / runs["new"]["wall_s"], real_time_factor_today=a.duration / base,
-               fidelity_new_vs_today_settings=fid)
+               fidelity_new_vs_today_settings=fid, device=a.device,
+               speedup_ffrf_vs_today_commit=(runs["today_commit"]["wall_s"] / runs["new_ffrf"]["wall_s"])
+               if "today_commit" in runs else None,
+               speedup_ffrf_vs_new=runs["new"]["wall_s"] / runs["new_ffrf"]["wall_s"],
+               fidelity_ffrf_vs_today_settings=fid_ffrf)
     print(json.dumps(out, indent=1))
     if a.json:
-        with open(a.json, "w") as f:
+        tmp_json = a.json + ".tmp"
+        with open(tmp_json, "w") as f:
             json.dump(out, f, indent=1)
+        os.replace(tmp_json, a.json)
 
 
 if __name__ == "__main__":

@@ -24,6 +24,14 @@ _EDGE_DAMPING = ("two-way, about its steady loaded state the beam's collective e
                  "through the deflected geometry, which the reduced model, linearized about the undeformed blade, does not "
                  "have (finding damping.two_way)")
 
+_FFRF_FLAP = ("the floating-frame blade's parked flap frequency is 0.12 % below the geometrically exact beam's at 24 "
+              "elements: the beam's own discretisation (24 against 48 elements moves it 0.3 %); at 48 elements the two "
+              "are 0.6766 / 0.6768 Hz (docs/ffrf.md)")
+_FFRF_RESPONSE = ("the floating-frame blade's linear modes cannot follow the beam's large-deflection coupling: free "
+                  "decays agree to 0.999 (tests/test_ffrf.py) and the same run at 5 % of the loads to 0.996-0.999, "
+                  "but under the full loads the tip sits 3.8 m downwind and swings +-2 m (finding "
+                  "formulation.ffrf_vs_ge, docs/ffrf.md)")
+
 KNOWN_FAILURES = {
     "full": {
         "frequency.models_agree.rotating.blade_in_plane.collective": _RITZ + " (collective: 1.04 %)",
@@ -59,6 +67,21 @@ KNOWN_FAILURES = {
         "control.two_way.ccatmd100.in_plane_std_reduction": _BANDS_TWO_WAY,
         "control.two_way.ccatmd200.in_plane_p2p_reduction": _BANDS_TWO_WAY,
         "control.two_way.ccatmd200.in_plane_std_reduction": _BANDS_TWO_WAY,
+        "frequency.ffrf_vs_ge.parked.blade_out_of_plane": _FFRF_FLAP,
+        "cable.ffrf_vs_ge.ccatmd200.tension_correlation": _FFRF_RESPONSE,
+        "cable.ffrf_vs_ge.ccatmd200.tension_std": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.ccatmd200.in_plane_correlation": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.ccatmd200.in_plane_std": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.ccatmd200.out_of_plane_correlation": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.ccatmd200.out_of_plane_std": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.none.in_plane_correlation": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.none.in_plane_std": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.none.out_of_plane_correlation": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.none.out_of_plane_std": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.tmd.in_plane_correlation": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.tmd.in_plane_std": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.tmd.out_of_plane_correlation": _FFRF_RESPONSE,
+        "response.ffrf_vs_ge.tmd.out_of_plane_std": _FFRF_RESPONSE,
     },
     "quick": {
         "frequency.models_agree.rotating.blade_in_plane.collective": _RITZ + " (collective: 1.04 %)",
@@ -67,5 +90,6 @@ KNOWN_FAILURES = {
             "edgewise stiffening 0.88 vs 0.71 %: the assumed shape's centrifugal and rotational-softening integrals "
             "differ from the beam's",
         "damping.two_way.multibody.edge": _EDGE_DAMPING,
+        "frequency.ffrf_vs_ge.parked.blade_out_of_plane": _FFRF_FLAP,
     },
 }
