@@ -147,9 +147,8 @@ class Assembly:
     _extra_index: np.ndarray | None = None
     _psi_all: np.ndarray | None = None        # ffrf: (3, n_nodes, 3, nm) mode shapes of the axis nodes
     _cable_index: list | None = None          # ffrf: per blade, its cable's coordinates in the extra object
-    modal_extra: int = -1                     # ffrf: ObjectGenericODE2 on the modal coordinates carrying the
-                                              # geometric stiffness and the pre-roll tip dashpots
-    _omega_set: float = -1.0
+    modal_extra: int = -1                     # ffrf: ObjectGenericODE2 on the modal (+ hub, damper) coordinates
+                                              # carrying the geometric stiffness, the cable terms, the pre-roll dashpots
 
     def blade_positions(self, qv: np.ndarray, vv: np.ndarray):
         """Absolute positions (3, n_nodes, 3) [m] and velocities [m/s] of the blade axis nodes."""
@@ -249,9 +248,6 @@ class Assembly:
                 f[idx] += -T * g + Kb @ z[self._extra_index[idx]]
         self.mbs.SetObjectParameter(self.modal_extra, "stiffnessMatrix", _container(K))
         self.mbs.SetObjectParameter(self.modal_extra, "forceVector", f)
-
-    def _extra_state(self, qv: np.ndarray) -> np.ndarray:
-        return qv[self._extra_index]
 
     def cable_length_offset(self, qv: np.ndarray) -> np.ndarray:
         """(3,) [m] what the linear floating-frame blade misses in each cable's length: the outer
