@@ -348,7 +348,7 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
     if options.blade == "ge":
         x0_markers, x0_frames, tip_markers = _geometrically_exact_blades(asm, options, hub, w0, r_hub, g)
     else:
-        x0_markers, x0_frames, tip_markers = _floating_frame_blades(asm, options, devices, w0, r_hub, g, omega0_rad_s)
+        x0_markers, x0_frames, tip_markers = _floating_frame_blades(asm, options, devices, r_hub, g, damper_gravity)
 
     if devices.has_dampers:
         asm.damper_coord = np.zeros((3, 3), int)
@@ -539,8 +539,8 @@ def _geometrically_exact_blades(asm: Assembly, options: MultibodyOptions, hub: i
     return x0_markers, x0_frames, tip_markers
 
 
-def _floating_frame_blades(asm: Assembly, options: MultibodyOptions, devices: DeviceSet, w0, r_hub: float,
-                           g: float, omega0: float):
+def _floating_frame_blades(asm: Assembly, options: MultibodyOptions, devices: DeviceSet, r_hub: float,
+                           g: float, damper_gravity: bool):
     """Three floating-frame blades on the hub node (multibody_model/ffrf.py); the same returns
     as _geometrically_exact_blades (the rigid markers' frame is the hub's at the start)."""
     mbs, sec = asm.mbs, asm.sections
@@ -554,10 +554,10 @@ def _floating_frame_blades(asm: Assembly, options: MultibodyOptions, devices: De
     x0_markers, x0_frames, tip_markers = [], [], []
     for i in range(3):
         psi = asm.psi_start + 2 * math.pi * i / 3
-        # this blade's damper rides on it at x0: its weight and centrifugal force load the inner blade
+        # this blade's damper rides on it at x0: its centrifugal force (and weight, if it has one) loads the inner blade
         own = [(x0, devices.blade[i].mass_kg)] if x0 is not None else []
         n_w2 = axial_force_per_omega2(sec.x_nodes_m, fe.node_mass_kg, r_hub, own)
-        n_acc = outboard_mass(sec.x_nodes_m, fe.node_mass_kg, own)
+        n_acc = outboard_mass(sec.x_nodes_m, fe.node_mass_kg, own if damper_gravity else [])
         fb = add_floating_blade(mbs, asm.hub_node, fe, modes, rotation_x(-psi), r_hub, n_w2, n_acc, beta,
                                 k_x0 if k_x0 >= 0 else None, np.array([0.0, 0.0, -g]) if g else None)
         asm.floating.append(fb)

@@ -4,9 +4,9 @@
 Two-node Timoshenko beam elements (6 DOF per node) on the geometrically exact beams' grid and
 sections (sections.py): each element's principal axes at its mean twist, the same node frames
 (assembly.section_frame), lumped translational node masses as the geometrically exact beams'
-lumped mass, clamped at the root. The rotary inertias are dropped (their effect on the first
-flap and edge modes is below 0.1 %, tests/test_ffrf.py) so the rotations are massless and are
-condensed statically (Guyan, exact for the stiffness): the mesh a floating frame sees has
+lumped mass, clamped at the root. The rotary inertias are dropped (the geometrically exact beams
+keep theirs; the two formulations' parked frequencies stay within 0.2 %, tests/test_ffrf.py) so
+the rotations are massless and are condensed statically (Guyan, exact for the stiffness): the mesh a floating frame sees has
 translations only, as Exudyn's ObjectFFRFreducedOrder needs.
 
 Built for the blade at azimuth 0 of assembly.py (radial +Z, in-plane +Y, flap +X); other blades
@@ -14,7 +14,6 @@ are this one turned about X.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -76,12 +75,11 @@ def axial_force_per_omega2(x_nodes_m: np.ndarray, node_mass_kg: np.ndarray, hub_
     blade, e.g. a damper), times their radius."""
     r = hub_radius_m + x_nodes_m
     outboard = np.cumsum((node_mass_kg * r)[::-1])[::-1]       # sum over nodes k >= j
-    n_el = x_nodes_m.size - 1
     N = outboard[1:].copy()
     x_mid = 0.5 * (x_nodes_m[:-1] + x_nodes_m[1:])
     for xp, mp in point_masses:
         N += mp * (hub_radius_m + xp) * (x_mid < xp)
-    return N[:n_el]
+    return N
 
 
 def outboard_mass(x_nodes_m: np.ndarray, node_mass_kg: np.ndarray, point_masses=()) -> np.ndarray:
@@ -106,7 +104,6 @@ class BladeFE:
     parts: dict                         # condensed stiffness by part (axial, torsion, flap, edge)
     M: np.ndarray                       # (3n,) lumped mass [kg]
     rotation_map: np.ndarray            # (3n, 3n): node rotations (3 per node) from the translations
-    _Kfull: np.ndarray = None           # (6n, 6n) free-DOF stiffness before condensation
     _T: np.ndarray = None               # (6n, 3n) all free DOFs from the translations
     _elem_frames: np.ndarray = None     # (n, 3, 3) element principal frames
 
@@ -165,7 +162,6 @@ def blade_fe(sec: BladeBeamSections) -> BladeFE:
     T[t_idx, np.arange(3 * n)] = 1.0
     T[r_idx] = R_t
     fe._T = T
-    fe._Kfull = K6
     fe.K = T.T @ K6 @ T
     fe.K = 0.5 * (fe.K + fe.K.T)
     fe.parts = {p: T.T @ parts6[p] @ T for p in _PARTS}

@@ -33,8 +33,7 @@ from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
 
 from .blade_fe import BladeFE
 
-__all__ = ["BladeModes", "blade_modes", "FFRF_EIGEN_MODES", "FloatingBlade", "add_floating_blade",
-           "rotation_x"]
+__all__ = ["blade_modes", "FFRF_EIGEN_MODES", "FloatingBlade", "add_floating_blade", "rotation_x"]
 
 FFRF_EIGEN_MODES = 8
 """Eigenmodes per blade (up to about 12 Hz on the NREL 5 MW), plus six static modes."""
@@ -49,18 +48,10 @@ def rotation_x(angle: float) -> np.ndarray:
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
-@dataclass
-class BladeModes:
-    """Mode basis of one blade (azimuth 0 frame): psi on the condensed coordinates (3n, nm),
-    mass-orthonormal; frequencies_hz of the basis's own (parked, reduced) eigenproblem."""
-    psi: np.ndarray
-    frequencies_hz: np.ndarray
-    n_eigen: int
-    static_nodes: tuple
-
-
-def blade_modes(fe: BladeFE, n_eigen: int = FFRF_EIGEN_MODES, static_nodes=()) -> BladeModes:
-    """Eigenmodes plus unit-force static modes at the given node indices (1..n, node 0 clamped)."""
+def blade_modes(fe: BladeFE, n_eigen: int = FFRF_EIGEN_MODES, static_nodes=()) -> np.ndarray:
+    """(3n, nm) mode basis of one blade (azimuth-0 frame, condensed coordinates), mass-
+    orthonormal: eigenmodes plus unit-force static modes at the given node indices (1..n, node 0
+    clamped)."""
     M = np.diag(fe.M)
     w2, V = eigh(fe.K, M)
     basis = [V[:, :n_eigen]]
@@ -73,10 +64,8 @@ def blade_modes(fe: BladeFE, n_eigen: int = FFRF_EIGEN_MODES, static_nodes=()) -
     # modes at two nodes are independent of each other and of the eigenmodes)
     Kr, Mr = B.T @ fe.K @ B, B.T @ M @ B
     Kr, Mr = 0.5 * (Kr + Kr.T), 0.5 * (Mr + Mr.T)
-    lam, Y = eigh(Kr, Mr)
-    psi = B @ Y
-    return BladeModes(psi=psi, frequencies_hz=np.sqrt(np.maximum(lam, 0.0)) / (2 * np.pi), n_eigen=n_eigen,
-                      static_nodes=tuple(static_nodes))
+    _, Y = eigh(Kr, Mr)
+    return B @ Y
 
 
 @dataclass
@@ -84,16 +73,13 @@ class FloatingBlade:
     """One blade in the system: its Exudyn items and what the driver needs to read it."""
     obj: int                      # ObjectFFRFreducedOrder
     modal_node: int
-    mesh_psi: np.ndarray          # (3 n_mesh, nm) mode basis on the mesh nodes, hub frame at the start
-    node_psi: np.ndarray          # (n + 1, 3, nm) on the blade's axis nodes 0..n
+    node_psi: np.ndarray          # (n + 1, 3, nm) mode basis on the blade's axis nodes 0..n, hub frame at the start
     node_ref: np.ndarray          # (n + 1, 3) reference positions in the hub frame [m]
-    k_elastic: np.ndarray         # (nm, nm) modal stiffness without geometric terms
     k_centrifugal: np.ndarray     # (nm, nm) geometric stiffness per Omega^2 [N s^2 / m]
     k_gravity: np.ndarray         # (nm, nm) geometric stiffness per unit radial acceleration [N s^2/m^2] (gravity)
     g_outer: np.ndarray           # (nm, nm) Psi^T G Psi of a unit axial force from the damper's node to the tip:
                                   # the outer blade's foreshortening is q^T g_outer q / 2 [m], its compression's
                                   # geometric stiffness -T g_outer
-    d_structural: np.ndarray      # (nm, nm)
     d_tip: np.ndarray             # (nm, nm) a unit isotropic dashpot at the tip, on the modes
     tip_mesh_node: int
     x0_rigid_nodes: tuple         # mesh nodes of the damper's rigid marker (empty without damper)
@@ -124,13 +110,13 @@ def _mesh(fe: BladeFE, R_b: np.ndarray, r_hub: float, psi_c: np.ndarray, k_x0: i
     return pos, psi, rigid
 
 
-def add_floating_blade(mbs, hub_node: int, fe: BladeFE, modes: BladeModes, R_b: np.ndarray, r_hub: float,
+def add_floating_blade(mbs, hub_node: int, fe: BladeFE, psi_c: np.ndarray, R_b: np.ndarray, r_hub: float,
                        axial_per_omega2: np.ndarray, axial_per_acceleration: np.ndarray, beta: dict,
                        k_x0: int | None, gravity: np.ndarray | None) -> FloatingBlade:
     """Add one floating-frame blade on the hub's rigid-body node (its floating frame); R_b turns
-    the azimuth-0 blade to this one. Element axial forces per Omega^2 and per unit outward
-    acceleration give the geometric stiffnesses; beta: stiffness-proportional damping [s] per part."""
-    psi_c = modes.psi
+    the azimuth-0 blade to this one; psi_c the mode basis (blade_modes). Element axial forces per
+    Omega^2 and per unit outward acceleration give the geometric stiffnesses; beta:
+    stiffness-proportional damping [s] per part."""
     nm = psi_c.shape[1]
     pos, mesh_psi, rigid = _mesh(fe, R_b, r_hub, psi_c, k_x0)
     n_mesh = pos.shape[0]
@@ -172,6 +158,6 @@ def add_floating_blade(mbs, hub_node: int, fe: BladeFE, modes: BladeModes, R_b: 
         mbs.AddLoad(ei.LoadMassProportional(markerNumber=mbs.AddMarker(ei.MarkerBodyMass(bodyNumber=obj)),
                                             loadVector=list(gravity)))
     n = fe.n_nodes
-    return FloatingBlade(obj=obj, modal_node=nmod, mesh_psi=mesh_psi, node_psi=mesh_psi[:n + 1],
-                         node_ref=pos[:n + 1], k_elastic=k_el, k_centrifugal=k_c, k_gravity=k_g, g_outer=g_o,
-                         d_structural=d_s, d_tip=d_tip, tip_mesh_node=n, x0_rigid_nodes=rigid)
+    return FloatingBlade(obj=obj, modal_node=nmod, node_psi=mesh_psi[:n + 1], node_ref=pos[:n + 1],
+                         k_centrifugal=k_c, k_gravity=k_g, g_outer=g_o, d_tip=d_tip, tip_mesh_node=n,
+                         x0_rigid_nodes=rigid)

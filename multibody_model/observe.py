@@ -106,15 +106,15 @@ class Observer:
             x[19] = vv[self.nd] - vh[1]
         return x, psi, psi_dot
 
-    def cables(self, qv, len_ref, t_cab, kind, positions=None, length_offset=None):
-        """Tension (3,) [N] and the cable's force on each damper along -d (3,) [N]; positions:
-        the blade nodes' (default: those of the last state(), which must be of this qv);
-        length_offset (3,) [m]: added to the straight-line lengths (Assembly.cable_length_offset)."""
+    def cables(self, qv, len_ref, t_cab, kind, length_offset=None):
+        """Tension (3,) [N] and the cable's force on each damper along -d (3,) [N], from the blade
+        positions of the last state() (which must be of this qv); length_offset (3,) [m]: added to
+        the straight-line lengths (Assembly.cable_length_offset)."""
         if not self.has_d or not self.asm.cables:
             return np.zeros(3), np.zeros(3)
         psi = self.asm.psi_start - qv[self.h[3]]
         _, ej = self.frames(psi)
-        P = positions if positions is not None else self.pv[0]
+        P = self.pv[0]
         span = P[:, -1] - self.dmp_ref - qv[self.dmp]
         length = np.linalg.norm(span, axis=1)
         if kind == "steel":

@@ -1,7 +1,7 @@
 """The floating-frame blade against the geometrically exact one as the loads grow: the same
 60 s uncontrolled one-way case (12 m/s, TI 10 %, seed 1) with the aerodynamic loads scaled by
-0.05, 0.25 and 1 (gravity off below 1), blade-1 tip correlation and std ratio, in and out of
-plane. Shows whether the formulations part with the deflection (docs/ffrf.md).
+0.05, 0.25 and 1 without gravity, and 1 with it, blade-1 tip correlation and std ratio, in and
+out of plane. Shows whether the formulations part with the deflection (docs/ffrf.md).
 Run:  python scripts/ffrf_amplitude.py [--duration 60]"""
 from __future__ import annotations
 
@@ -23,12 +23,12 @@ def main():
     tb = load_turbine()
     case0, _, _ = build_case(tb, RunOptions(device="none", duration_s=a.duration))
     rows = []
-    for scale in (0.05, 0.25, 1.0):
+    for scale, gravity in ((0.05, False), (0.25, False), (1.0, False), (1.0, True)):
         d = case0.loads.distributed
         loads = replace(case0.loads, distributed=dict(d, pN=np.asarray(d["pN"]) * scale, pT=np.asarray(d["pT"]) * scale))
-        case = replace(case0, loads=loads, gravity=scale == 1.0)
+        case = replace(case0, loads=loads, gravity=gravity)
         r = {b: simulate(case, MultibodyOptions(blade=b)) for b in ("ge", "ffrf")}
-        row = {"load_scale": scale, "gravity": scale == 1.0}
+        row = {"load_scale": scale, "gravity": gravity}
         for n in ("q1_in", "q1_out"):
             x, y = r["ge"].dof(n), r["ffrf"].dof(n)
             row[n] = {"correlation": float(np.corrcoef(x, y)[0, 1]), "std_ratio": float(y.std() / x.std()),

@@ -62,15 +62,21 @@ def test_centrifugal_geometric_stiffness_matches_an_independent_rotating_fe():
 
 def test_floating_blade_parked_frequencies_match_the_geometrically_exact_blade(nrel):
     """Same sections, same grid: the two formulations' parked tower and first flap and edge
-    frequencies within 0.2 % (the geometrically exact beam's own discretisation error at 24
-    elements is 0.3-0.4 %, 24 against 48 elements)."""
+    frequencies within 0.2 % at 24 elements (the geometrically exact beam's own discretisation
+    error there is 0.3-0.4 %, 24 against 48 elements); refined to 48 elements the flap gap
+    (0.12 % at 24) falls below 0.05 %: it is the beam's discretisation, not the formulation."""
     from multibody_model.assembly import MultibodyOptions
     from multibody_model.frequencies import parked_modes
-    ge = parked_modes(nrel, MultibodyOptions(blade="ge"), n_modes=8)
-    ff = parked_modes(nrel, MultibodyOptions(blade="ffrf"), n_modes=8)
-    for a, b in zip(ge, ff):
-        assert a["group"] == b["group"]
-        assert b["frequency_hz"] == pytest.approx(a["frequency_hz"], rel=2e-3)
+    gaps = {}
+    for n in (24, 48):
+        ge = parked_modes(nrel, MultibodyOptions(blade="ge", n_elements=n), n_modes=8)
+        ff = parked_modes(nrel, MultibodyOptions(blade="ffrf", n_elements=n), n_modes=8)
+        for a, b in zip(ge, ff):
+            assert a["group"] == b["group"]
+            assert b["frequency_hz"] == pytest.approx(a["frequency_hz"], rel=2e-3)
+        flap = [(a["frequency_hz"], b["frequency_hz"]) for a, b in zip(ge, ff) if a["group"] == "blade_out_of_plane"][0]
+        gaps[n] = abs(flap[1] / flap[0] - 1)
+    assert gaps[48] < 5e-4 < gaps[24]
 
 
 def _collective_flap_hz(nrel, blade, rpm, damper_mass):
@@ -111,45 +117,61 @@ def test_a_mass_riding_on_the_blade_stiffens_it_as_an_independent_fe_says(nrel):
     assert mb_gain(530.0) - mb_gain(1.0) == pytest.approx(fe_gain(530.0) - fe_gain(0.0), abs=0.25)
 
 
-def test_cable_linearization_gradients_are_those_of_the_length():
-    """The cable terms' gradients (modes, hub translation and angle, damper) against central
-    differences of the straight length plus the foreshortening, at a deformed, turned state."""
+def test_cable_terms_are_the_gradient_and_hessian_of_the_missing_energy():
+    """What set_floating_terms hands Exudyn (the stiffness K and force f on the modal, hub and
+    damper coordinates) against central differences of the cable energy the linear blade misses,
+    E(z) = sum_i k_i/2 [(L_i + c_i(z) - Lr_i)^2 - (L_i + c_i(z0) - Lr_i)^2], L the straight
+    damper-tip length, c the outer blade's foreshortening, at a deformed, turned state: f - K z0 =
+    -grad E(z0) and K = hess E(z0). The tip positions behind L against Exudyn's own output of the
+    floating-frame body."""
+    import exudyn as exu
     from multibody_model.assembly import MultibodyOptions, build_assembly
-    from multibody_model.ffrf import rotation_x
     from turbine import load_turbine
     from turbine.devices import make_devices
     tb = load_turbine()
     asm = build_assembly(tb, make_devices("ccatmd", tb, cable_tension_n=2e5), psi_start=0.3,
                          options=MultibodyOptions(blade="ffrf"), gravity=False)
+    mbs = asm.mbs
     rng = np.random.default_rng(1)
-    qv = asm.mbs.systemData.GetODE2Coordinates().copy()
+    qv = mbs.systemData.GetODE2Coordinates().copy()
     qv[asm.modal_coord] = rng.normal(size=asm.modal_coord.shape) * 20
     qv[asm.hub_coord[:2]] = [0.1, -0.2]
     qv[asm.hub_coord[3]] = -0.7
     qv[asm.damper_coord] += rng.normal(size=(3, 3)) * 0.3
-    i = 1
-    fb = asm.floating[i]
-    nm = asm.modal_coord.shape[1]
+    mbs.systemData.SetODE2Coordinates(qv)
+    P, _ = asm.blade_positions(qv, qv)
+    for i, fb in enumerate(asm.floating):
+        p_exu = mbs.GetObjectOutputSuperElement(fb.obj, exu.OutputVariableType.Position, fb.tip_mesh_node)
+        assert np.allclose(P[i, -1], p_exu, atol=1e-9)
+    tension = np.array([2.0e5, 1.8e5, 2.2e5])
+    asm.set_floating_terms(qv, 0.0, 0.3, tension, hub_angle_end=float(qv[asm.hub_coord[3]]))
+    Km = mbs.GetObjectParameter(asm.modal_extra, "stiffnessMatrix").GetPythonObject()
+    K = np.zeros((Km["numberOfRows"], Km["numberOfColumns"]))
+    for r, c, v in Km["triplets"]:
+        K[int(r), int(c)] += v
+    f = np.asarray(mbs.GetObjectParameter(asm.modal_extra, "forceVector"))
+    idx = asm._extra_index
+    k = asm.cable_stiffness_n_m
 
-    def total(z):
-        P, _ = asm.blade_positions(z, z)
-        return np.linalg.norm(P[i, -1] - asm.damper_ref[i] - z[asm.damper_coord[i]]) + asm.cable_length_offset(z)[i]
-    idx = asm._extra_index[asm._cable_index[i]]
-    num = np.array([(total(_bump(qv, k, 1e-6)) - total(_bump(qv, k, -1e-6))) / 2e-6 for k in idx])
-    # the analytic gradient as set_floating_terms builds it
-    A = rotation_x(qv[asm.hub_coord[3]])
-    q = qv[asm.modal_coord[i]]
-    r_tip = A @ (fb.node_ref[-1] + fb.node_psi[-1] @ q)
-    e = qv[asm.hub_coord[:3]] + r_tip - asm.damper_ref[i] - qv[asm.damper_coord[i]]
-    e /= np.linalg.norm(e)
-    an = np.concatenate([fb.node_psi[-1].T @ (A.T @ e) - fb.g_outer @ q, e, [e[2] * r_tip[1] - e[1] * r_tip[2]], -e])
-    assert np.allclose(an, num, atol=1e-7 * np.abs(num).max())
+    def lengths(z):
+        Pz, _ = asm.blade_positions(z, z)
+        return np.array([np.linalg.norm(Pz[i, -1] - asm.damper_ref[i] - z[asm.damper_coord[i]]) for i in range(3)])
+    c0 = asm.cable_length_offset(qv)
+    L_ref = lengths(qv) + c0 - tension / k
 
+    def energy(x):
+        z = qv.copy()
+        z[idx] = x
+        L, c = lengths(z), asm.cable_length_offset(z)
+        return float(np.sum(0.5 * k * ((L + c - L_ref) ** 2 - (L + c0 - L_ref) ** 2)))
+    x0 = qv[idx]
 
-def _bump(v, k, h):
-    w = v.copy()
-    w[k] += h
-    return w
+    def grad(x, h=1e-5):
+        return np.array([(energy(x + h * e) - energy(x - h * e)) / (2 * h) for e in np.eye(x.size)])
+    g0 = grad(x0)
+    assert np.allclose(f - K @ x0, -g0, rtol=0, atol=1e-6 * np.abs(g0).max())
+    H = np.array([(grad(x0 + 1e-4 * e) - grad(x0 - 1e-4 * e)) / 2e-4 for e in np.eye(x0.size)])
+    assert np.allclose(K, 0.5 * (H + H.T), rtol=0, atol=1e-3 * np.abs(H).max())
 
 
 @pytest.mark.parametrize("device", ["tmd", "ccatmd"])

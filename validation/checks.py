@@ -399,8 +399,9 @@ def _formulation_checks(plan, freqs: dict, mb_out: dict, labels) -> tuple[list, 
             + (". It meets issue 13's fidelity (0.1 %, 0.999, 0.5 %), so it could be the default" if ok else
                ". It does not meet issue 13's fidelity (0.1 %, 0.999, 0.5 %) on these turbulent records, so the "
                "geometrically exact blade stays the default and the reference. Free decays at rated speed with "
-               "every device agree to 0.999 (tests/test_ffrf.py); the uncontrolled 60 s run correlates 0.998 at 5 % of "
-               "the loads, 0.994 at 25 %, 0.956 at full loads (scripts/ffrf_amplitude.py): the gap grows with the deflection (3.8 m steady, +-2 m flap swings with one-way "
+               "the TMD and the steel-cable CCATMD agree to 0.999 (tests/test_ffrf.py); the uncontrolled 60 s run without gravity "
+               "correlates 0.998 at 5 % of the loads, 0.994 at 25 %, 0.901 at full loads (scripts/ffrf_amplitude.py): the gap grows "
+               "with the deflection (3.8 m steady, +-2 m flap swings with one-way "
                "aerodynamics), the large-deflection coupling linear modes cannot follow (docs/ffrf.md)"))
     return checks, {"name": "formulation.ffrf_vs_ge", "value": gap, "unit": "-", "detail": detail, "text": text}, detail
 

@@ -28,8 +28,8 @@ _FFRF_FLAP = ("the floating-frame blade's parked flap frequency is 0.12 % below 
               "elements: the beam's own discretisation (24 against 48 elements moves it 0.3 %); at 48 elements the two "
               "are 0.6766 / 0.6768 Hz (docs/ffrf.md)")
 _FFRF_RESPONSE = ("the floating-frame blade's linear modes cannot follow the beam's large-deflection coupling: free "
-                  "decays agree to 0.999 (tests/test_ffrf.py), the uncontrolled 60 s run 0.998 / 0.994 / 0.956 at 5 / 25 / "
-                  "100 % of the loads (scripts/ffrf_amplitude.py), "
+                  "decays agree to 0.999 (tests/test_ffrf.py), the uncontrolled 60 s run without gravity 0.998 / 0.994 / "
+                  "0.901 at 5 / 25 / 100 % of the loads (scripts/ffrf_amplitude.py), "
                   "but under the full loads the tip sits 3.8 m downwind and swings +-2 m (finding "
                   "formulation.ffrf_vs_ge, docs/ffrf.md)")
 
