@@ -6,18 +6,20 @@ Mode basis (Craig-Bampton-like for a clamped root): the lowest `n_eigen` eigenmo
 parked blade plus the static deflections under a unit force in X, Y, Z at the damper's node and
 at the tip (where the damper's slide and the cable act), made mass-orthonormal together (the
 reduced eigenproblem of the combined basis). Exudyn's reduced-order FFRF is linear elastic in
-the floating frame and has no geometric stiffening; the centrifugal axial force's geometric
-stiffness Omega^2 Psi^T G_1 Psi (blade_fe.axial_force_per_omega2, the damper mass included) and
-the cable's compression are added to the modal stiffness (set again while the rotor spins up).
-Structural damping: stiffness proportional per part, as the geometrically exact beams' dashpots.
+the floating frame and has no geometric stiffening; the geometric stiffness of the centrifugal
+axial force (blade_fe.axial_force_per_omega2, this blade's damper mass included), of gravity's
+radial component and of the cable's compression, and the outer blade's foreshortening in the
+cable's length, are set before every step on the modal coordinates
+(assembly.Assembly.set_floating_terms, docs/ffrf.md). Structural damping: stiffness proportional
+per part, as the geometrically exact beams' dashpots.
 
 The damper's slide needs a rigid marker on the blade: four massless mesh nodes 1 m off the axis
 at the damper's node (along the section's y and z, both signs) move with the node's condensed
 rotation (linearised), so a MarkerSuperElementRigid on them has the section's frame.
 
 What this blade does not have (against the geometrically exact one): rotary inertia, torsion
-dynamics (condensed), the foreshortening of a large deflection (linear modes), any stiffening
-beyond the constant axial forces above. `validate` compares the two.
+dynamics (condensed), the large-deflection coupling of linear modes about the undeformed blade
+(only the cable's foreshortening is added), two-way aerodynamics. `validate` compares the two.
 """
 from __future__ import annotations
 
