@@ -155,7 +155,7 @@ def natural_frequencies(turbine, rpm: float, options: MultibodyOptions | None = 
     if rpm == 0:
         modes = parked_modes(turbine, opt)
         out = {"method": "Exudyn eigenvalues of the parked, undeformed system (undamped)",
-               "n_elements": opt.n_elements, "sections": asm_sections(turbine, opt)}
+               "n_elements": opt.n_elements, "blade": opt.blade, "sections": asm_sections(turbine, opt)}
         for g, n in _COUNT.items():
             f = sorted(m["frequency_hz"] for m in modes if m["group"] == g)[:n]
             out[f"{g}_hz"] = float(np.mean(f)) if f else float("nan")
@@ -181,7 +181,7 @@ def natural_frequencies(turbine, rpm: float, options: MultibodyOptions | None = 
     f_out0 = float(np.mean(sorted(m["frequency_hz"] for m in parked if m["group"] == "blade_out_of_plane")[:3]))
     out = {"method": "free decay after a tip pulse (no gravity, no wind), collective and cyclic "
                      "components fitted with a damped sinusoid", "n_elements": opt.n_elements,
-           "decay_s": decay_s, "sections": res.meta["sections"]}
+           "decay_s": decay_s, "blade": opt.blade, "sections": res.meta["sections"]}
     for g, q, f0 in (("blade_in_plane", qin, f_in0), ("blade_out_of_plane", qout, f_out0)):
         fs = sorted(fit_damped_frequency(c, dt, 0.8 * f0, 1.25 * f0)[0] for c in comps(q))
         out[f"{g}_hz"] = float(np.mean(fs))

@@ -518,7 +518,7 @@ def simulate(case: Case, options: MultibodyOptions | None = None, raise_on_failu
     n_ok = t.size if not failed else int(np.sum(np.all(np.isfinite(drv.q), axis=1)))
     names = DOF_NAMES if case.devices.has_dampers else UNCONTROLLED
     cols = [DOF_NAMES.index(n) for n in names]
-    meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), n_elements=opt.n_elements,
+    meta = dict(case.meta, wall_s=wall, inputs_hash=case.inputs_hash(), n_elements=opt.n_elements, blade=opt.blade,
                 solver_step_s=case.dt_s * opt.step_multiple,
                 version=package_version(), exudyn_build="fast" if FAST_BUILD else "checked",
                 cable_model_multibody=opt.cable if case.devices.has_cables else None, pre_roll_s=t_pre,

@@ -188,6 +188,7 @@ def test_free_decays_at_rated_speed_match_the_geometrically_exact_blade(nrel, de
     ge = simulate(case, MultibodyOptions(blade="ge"), q_pulse=pulse)
     ff = simulate(case, MultibodyOptions(blade="ffrf"), q_pulse=pulse)
     assert not ge.failed and not ff.failed
+    assert (ge.meta["blade"], ff.meta["blade"]) == ("ge", "ffrf")
     for name in ("q1_in", "q1_out", "d1"):
         assert np.corrcoef(ge.dof(name), ff.dof(name))[0, 1] >= 0.999, name
 

@@ -298,7 +298,8 @@ def _cmd_simulate(args) -> tuple[int, dict]:
            "stroke_exceeded": bool(res.meta.get("stroke_exceeded", False)),
            "inputs_hash": res.meta["inputs_hash"]}
     if args.model == "multibody":
-        out.update(n_elements=res.meta["n_elements"], multibody_cable=mb.cable, solver=res.meta.get("solver"),
+        out.update(n_elements=res.meta["n_elements"], blade=res.meta["blade"], multibody_cable=mb.cable,
+                   solver_step_s=res.meta.get("solver_step_s"), solver=res.meta.get("solver"),
                    stop_hits=res.meta.get("stop_hits"), initial_tension_N=res.meta.get("initial_tension_N"))
     from turbine.frames import SIGN_CONVENTION
     out["sign_convention"] = SIGN_CONVENTION
