@@ -26,7 +26,7 @@ from turbine.errors import ModelInputError
 from turbine.frames import chord_axis
 
 from .blade_fe import axial_force_per_omega2, blade_fe, outboard_mass
-from .ffrf import FFRF_EIGEN_MODES, add_floating_blade, blade_modes, rotation_x
+from .ffrf import FFRF_EIGEN_MODES, add_floating_blade, blade_modes, matrix_container, rotation_x
 from .sections import SECTION_SOURCES, BladeBeamSections, blade_beam_sections
 
 __all__ = ["MultibodyOptions", "Assembly", "build_assembly", "DEFAULT_ELEMENTS", "BLADE_FORMULATIONS"]
@@ -246,7 +246,7 @@ class Assembly:
                     Kb += kc[i] * (gl + gl.T)
                 K[np.ix_(idx, idx)] += Kb
                 f[idx] += -T * g + Kb @ z[self._extra_index[idx]]
-        self.mbs.SetObjectParameter(self.modal_extra, "stiffnessMatrix", _container(K))
+        self.mbs.SetObjectParameter(self.modal_extra, "stiffnessMatrix", matrix_container(K))
         self.mbs.SetObjectParameter(self.modal_extra, "forceVector", f)
 
     def cable_length_offset(self, qv: np.ndarray) -> np.ndarray:
@@ -263,13 +263,7 @@ class Assembly:
         D = np.zeros((self._extra_size, self._extra_size))
         nm = self.modal_coord.shape[1]
         D[:3 * nm, :3 * nm] = block_diag(*(c * fb.d_tip for fb in self.floating))
-        self.mbs.SetObjectParameter(self.modal_extra, "dampingMatrix", _container(D))
-
-
-def _container(a: np.ndarray):
-    m = exu.MatrixContainer()
-    m.SetWithDenseMatrix(np.asarray(a, dtype=float), useDenseMatrix=False)
-    return m
+        self.mbs.SetObjectParameter(self.modal_extra, "dampingMatrix", matrix_container(D))
 
 
 def load_weights(x_nodes: np.ndarray, x_stations: np.ndarray) -> np.ndarray:
@@ -415,7 +409,7 @@ def build_assembly(turbine, devices: DeviceSet, *, psi_start: float, options: Mu
         extra_nodes = [fb.modal_node for fb in asm.floating] + ([nh] + asm.damper_nodes if asm.cables else [])
         n_x = sum(fb.node_psi.shape[2] for fb in asm.floating) + (6 + 18 if asm.cables else 0)
         asm._extra_size = n_x
-        z = _container(np.zeros((n_x, n_x)))
+        z = matrix_container(np.zeros((n_x, n_x)))
         asm.modal_extra = mbs.AddObject(ei.ObjectGenericODE2(nodeNumbers=extra_nodes, stiffnessMatrix=z, dampingMatrix=z,
                                                              forceVector=[0.0] * n_x))
 

@@ -32,10 +32,12 @@ from scipy.linalg import eigh
 import exudyn as exu
 import exudyn.itemInterface as ei
 from exudyn.FEM import FEMinterface, ObjectFFRFreducedOrderInterface
+from exudyn.rigidBodyUtilities import RotationMatrixX
 
 from .blade_fe import BladeFE
 
-__all__ = ["blade_modes", "FFRF_EIGEN_MODES", "FloatingBlade", "add_floating_blade", "rotation_x"]
+__all__ = ["blade_modes", "FFRF_EIGEN_MODES", "FloatingBlade", "add_floating_blade", "rotation_x",
+           "matrix_container"]
 
 FFRF_EIGEN_MODES = 8
 """Eigenmodes per blade (up to about 12 Hz on the NREL 5 MW), plus six static modes."""
@@ -44,10 +46,15 @@ VIRTUAL_OFFSET_M = 1.0
 """Distance of the four massless marker nodes from the axis at the damper's node [m]."""
 
 
-def rotation_x(angle: float) -> np.ndarray:
-    """Rotation matrix about X by angle [rad] (Exudyn's RotationMatrixX)."""
-    c, s = np.cos(angle), np.sin(angle)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+rotation_x = RotationMatrixX
+"""Rotation matrix about X by an angle [rad] (Exudyn's, the rotation of an Rxyz node about X)."""
+
+
+def matrix_container(a: np.ndarray) -> exu.MatrixContainer:
+    """A sparse Exudyn MatrixContainer of a dense matrix."""
+    m = exu.MatrixContainer()
+    m.SetWithDenseMatrix(np.asarray(a, dtype=float), useDenseMatrix=False)
+    return m
 
 
 def blade_modes(fe: BladeFE, n_eigen: int = FFRF_EIGEN_MODES, static_nodes=()) -> np.ndarray:
@@ -143,11 +150,7 @@ def add_floating_blade(mbs, hub_node: int, fe: BladeFE, psi_c: np.ndarray, R_b: 
     k_el, k_c, k_g, g_o, d_s = sym(k_el), sym(k_c), sym(k_g), sym(g_o), sym(d_s)
     nmod = mbs.AddNode(ei.NodeGenericODE2(numberOfODE2Coordinates=nm, referenceCoordinates=[0.0] * nm,
                                           initialCoordinates=[0.0] * nm, initialCoordinates_t=[0.0] * nm))
-
-    def mc(a):
-        m = exu.MatrixContainer()
-        m.SetWithDenseMatrix(a, useDenseMatrix=False)
-        return m
+    mc = matrix_container
     obj = mbs.AddObject(ei.ObjectFFRFreducedOrder(
         nodeNumbers=[hub_node, nmod], stiffnessMatrixReduced=mc(k_el),
         massMatrixReduced=mc(cms.massMatrixReduced), dampingMatrixReduced=mc(d_s),

@@ -64,6 +64,10 @@ BAD_CLI = [
     (["simulate", "--model", "multibody", "--elements", "100000"], "--elements"),
     (["validate", "--workers", "0", "--out", "v"], "--workers"),
     (["paper", "--seeds", "2", "--multibody-seeds", "3", "--out", "p"], "--multibody-seeds"),
+    (["simulate", "--model", "multibody", "--blade", "xyz"], "--blade"),
+    (["validate", "--quick", "--blade", "ffrf", "--out", "v"], "--blade"),
+    (["paper", "--seeds", "1", "--blade", "ffrf", "--out", "p"], "--blade"),
+    (["simulate", "--model", "multibody", "--blade", "ffrf", "--aero", "two-way", "--duration", "10"], "two-way"),
 ]
 
 

@@ -431,6 +431,9 @@ def _cmd_validate(args) -> tuple[int, dict]:
         plan = _replace_plan(plan, duration_s=check_range("--duration", args.duration, 10.0, 3600.0, "s"))
     plan = _replace_plan(plan, seed=_seed(args), rpm=_rpm(args))
     mbo = _mb_options(args)
+    if mbo.blade != "ge":
+        raise ModelInputError(f"--blade {mbo.blade}: validate runs the geometrically exact blade as the multibody "
+                              "reference and checks the floating-frame one against it itself (use --blade ge)")
     tb = _turbine(args)
     workers = _workers(args)
     out_dir = _out_dir(args)
@@ -487,6 +490,9 @@ def _cmd_paper(args) -> tuple[int, dict]:
         raise ModelInputError(f"--turbine: `paper` runs the paper's cases, which are the NREL 5 MW's (12.1 rpm, its "
                               f"blade and devices); {tb.operating.name} is not supported here (use validate or simulate)")
     mb_seeds = int(check_range("--multibody-seeds", args.multibody_seeds, 1, seeds))
+    if not args.no_multibody and getattr(args, "blade", "ge") != "ge":
+        raise ModelInputError(f"--blade {args.blade}: paper's multibody columns include two-way aerodynamics, which "
+                              "only the geometrically exact blade has (use --blade ge, or --no-multibody)")
     workers = _workers(args)
     out_dir = _out_dir(args)
     p = run_paper(tb, seeds, dur, multibody=not args.no_multibody, pitch_deg=pitch, mb_options=_mb_options(args),
