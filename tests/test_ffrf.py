@@ -60,6 +60,23 @@ def test_centrifugal_geometric_stiffness_matches_an_independent_rotating_fe():
         assert got == pytest.approx(exp, rel=2e-3)
 
 
+def test_foreshortening_of_a_tip_loaded_cantilever_matches_the_closed_form():
+    """The outer blade's foreshortening the cable terms use, c = -u^T G_outer u / 2 (G_outer the
+    geometric stiffness of a unit axial force from x0 to the tip), for the FE's own static
+    deflection under a flapwise tip load P, against -(1/2) int_x0^L w'^2 dx with the
+    Euler-Bernoulli w' = P (2 L x - x^2) / (2 EI): within 0.5 %."""
+    fe = blade_fe(_uniform())
+    P, x0 = 1.0e5, 0.75 * L
+    F = np.zeros(fe.K.shape[0])
+    F[-3] = P                                             # the tip node, along X (flap)
+    u = np.linalg.solve(fe.K, F)
+    x_mid = 0.5 * (fe.x_nodes_m[:-1] + fe.x_nodes_m[1:])
+    c = -0.5 * u @ fe.geometric_stiffness((x_mid > x0).astype(float)) @ u
+    prim = lambda x: 4 * L**2 * x**3 / 3 - L * x**4 + x**5 / 5      # noqa: E731  int (2 L x - x^2)^2 dx
+    exact = -0.5 * (P / (2 * EI_FLAP)) ** 2 * (prim(L) - prim(x0))
+    assert c == pytest.approx(exact, rel=5e-3)
+
+
 def test_floating_blade_parked_frequencies_match_the_geometrically_exact_blade(nrel):
     """Same sections, same grid: the two formulations' parked tower and first flap and edge
     frequencies within 0.2 % at 24 elements (the geometrically exact beam's own discretisation
