@@ -55,6 +55,8 @@ BAD_CLI = [
     (["paper", "--seeds", "0", "--out", "p"], "--seeds"),
     (["validate", "--duration", "-5", "--out", "v"], "--duration"),
     (["bem", "--wind", "-1"], "wind"),
+    (["bem", "--wind", "10", "--shear", "1.5"], "--shear"),
+    (["bem", "--wind", "10", "--shear", "0.2", "--sectors", "1"], "--sectors"),
     (["matrices", "--time", "-1"], "--time"),
     (["simulate", "--seed", "-1"], "--seed"),
     (["loads", "--wind", "12", "--seed", "-1", "--duration", "10"], "--seed"),

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .aero import RotorAero
-from .errors import SolverError
+from .errors import ModelInputError, SolverError, check_range
 
 __all__ = ["BEMResult", "solve_bem", "steady_rotor", "A_CRIT", "HIGH_THRUST_CORRECTIONS"]
 
@@ -149,19 +149,49 @@ def _span_weights(x: np.ndarray, f) -> np.ndarray:
 
 
 def steady_rotor(aero: RotorAero, wind_m_s: float, rpm: float, pitch_deg: float,
-                 precone_deg: float = 0.0, tilt_deg: float = 0.0, **kw) -> dict:
-    """Power [W], thrust [N] (along the shaft), Cp, Ct of the rotor in uniform steady wind."""
+                 precone_deg: float = 0.0, tilt_deg: float = 0.0, shear_exponent: float = 0.0,
+                 hub_height_m: float | None = None, n_sector: int = 1, **kw) -> dict:
+    """Power [W], thrust [N] (along the shaft), Cp, Ct of the rotor in steady wind.
+
+    wind_m_s is the hub-height wind; with shear_exponent > 0 it follows the power law
+    U (z / hub_height_m)^shear_exponent. The loads are averaged over n_sector equally spaced
+    azimuths (azimuth 0 = blade up, measured in the direction of rotation), each element at its
+    own height and with the in-plane and out-of-plane wind components the tilted shaft gives it
+    at that azimuth; n_sector = 1 (default) is the azimuth average of those components (zero)
+    with the hub-height wind, the rotor of the paper (precone_deg > 0 cones the blades upwind, tilt_deg > 0 lifts the rotor's
+    upwind side). Cp and Ct refer to the area the coned tips sweep, pi (R cos precone)^2.
+    """
+    n_sector = int(check_range("n_sector", n_sector, 1, 360))
+    check_range("shear_exponent", shear_exponent, 0.0, 1.0)
+    if shear_exponent and (hub_height_m is None or n_sector < 2):
+        raise ModelInputError("shear_exponent needs hub_height_m (the height the wind is given at) "
+                              "and n_sector >= 2 (azimuths to average over)")
     om = rpm * np.pi / 30.0
     pc, tl = np.radians(precone_deg), np.radians(tilt_deg)
-    res = solve_bem(aero, np.full(aero.span_m.shape, float(wind_m_s)), om, np.radians(pitch_deg),
-                    precone_rad=pc, tilt_rad=tl, **kw)
+    r = aero.r_m
+    psi = (np.arange(n_sector) * 2.0 * np.pi / n_sector)[:, None]
+    wind = np.full((n_sector, r.size), float(wind_m_s))
+    if shear_exponent:
+        z = hub_height_m + r * (np.cos(pc) * np.cos(tl) * np.cos(psi) + np.sin(pc) * np.sin(tl))
+        if np.any(z <= 0.0):
+            raise ModelInputError(f"hub_height_m = {hub_height_m:g} m: the blade tip reaches the ground")
+        wind = wind * (z / hub_height_m) ** shear_exponent
+    # The wind's component across the tilted shaft: along the coned element's normal at
+    # azimuth psi it adds U sin(tilt) sin(cone) cos(psi); against the rotation U sin(tilt) sin(psi).
+    across = wind * np.sin(tl) * (n_sector > 1)
+    v_out = -across * np.sin(pc) * np.cos(psi)
+    v_in = across * np.sin(psi)
+    res = solve_bem(aero, wind, om, np.radians(pitch_deg), precone_rad=pc, tilt_rad=tl,
+                    v_out=v_out, v_in=v_in, **kw)
+    pN, pT = res.pN.mean(axis=0), res.pT.mean(axis=0)
     x = aero.span_m
     w1 = _span_weights(x, lambda s: np.full_like(s, np.cos(pc)))
     wr = _span_weights(x, lambda s: (aero.hub_radius_m + s) * np.cos(pc))
-    thrust = aero.n_blades * float(res.pN @ w1)
-    torque = aero.n_blades * float(res.pT @ wr)
+    thrust = aero.n_blades * float(pN @ w1)
+    torque = aero.n_blades * float(pT @ wr)
     power = torque * om
-    area = np.pi * aero.tip_radius_m**2
+    radius = aero.tip_radius_m * np.cos(pc)
+    area = np.pi * radius**2
     pw = 0.5 * aero.air_density * area * wind_m_s**3
     return {"power_W": power, "thrust_N": thrust, "torque_Nm": torque, "cp": power / pw,
             "ct": thrust / (0.5 * aero.air_density * area * wind_m_s**2),

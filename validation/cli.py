@@ -18,6 +18,7 @@ from turbine.constants import (MAX_ROTOR_SPEED_RPM, NREL_TOWER_FA_HZ, NREL_TOWER
                                PAPER_BLADE_IN_PLANE_HZ, PAPER_BLADE_OUT_OF_PLANE_HZ,
                                PAPER_ROTOR_SPEED_RPM)
 from turbine.errors import Interrupted, ModelInputError, SolverError, check_range
+from turbine.modeshapes import MODE_SHAPE_SOURCES
 
 __all__ = ["main"]
 
@@ -33,9 +34,10 @@ def _common(p: argparse.ArgumentParser, *, duration=False, seed=False):
     p.add_argument("--turbine", default=None, metavar="PATH|NAME",
                    help="OpenFAST ElastoDyn main file or a folder holding one, or a packaged turbine: nrel5mw "
                         "(default), iea15mw")
-    p.add_argument("--mode-shapes", default="auto", choices=("auto", "paper", "elastodyn"),
-                   help="reduced model's blade mode shapes: the paper's Eq. 49 (fitted to the NREL 5 MW) or the deck's "
-                        "polynomials; auto (default): the paper's for the NREL 5 MW, the deck's for another turbine")
+    p.add_argument("--mode-shapes", default="auto", choices=("auto",) + MODE_SHAPE_SOURCES,
+                   help="reduced model's blade mode shapes: the paper's Eq. 49 (fitted to the NREL 5 MW), the deck's "
+                        "polynomials, or computed from the deck's sections (FE); auto (default): the paper's for the "
+                        "NREL 5 MW, computed for another turbine")
     p.add_argument("--rpm", type=float, default=None,
                    help="rotor speed [rpm] (default: the turbine's rated speed; NREL 5 MW 12.1, the paper's)")
     p.add_argument("--beamdyn", default=None, metavar="FILE",
@@ -198,9 +200,15 @@ def _cmd_bem(args) -> tuple[int, dict]:
     check_range("--pitch", args.pitch, -10.0, 90.0, "deg")
     rpm = _rpm(args)
     geo = dict(precone_deg=-tb.deck.precone_deg, tilt_deg=-tb.deck.shaft_tilt_deg) if args.deck_geometry else {}
-    r = steady_rotor(aero_for(tb), args.wind, rpm, args.pitch, correction=args.correction, **geo)
+    check_range("--shear", args.shear, 0.0, 1.0)
+    sectors = args.sectors if args.sectors is not None else (8 if args.shear else 1)
+    check_range("--sectors", sectors, 2 if args.shear else 1, 360, hint="--shear needs at least 2")
+    inflow = {"shear_exponent": args.shear, "n_sector": int(sectors)}
+    if args.shear:
+        inflow["hub_height_m"] = tb.operating.hub_height_m if tb.operating else tb.deck.tower_height_m + tb.deck.twr2shft_m
+    r = steady_rotor(aero_for(tb), args.wind, rpm, args.pitch, correction=args.correction, **geo, **inflow)
     return EXIT_OK, {"wind_m_s": args.wind, "pitch_deg": args.pitch, "rpm": rpm,
-                     "correction": args.correction, "geometry": geo or "vertical rotor (paper)", **r}
+                     "correction": args.correction, "geometry": geo or "vertical rotor (paper)", **inflow, **r}
 
 
 def _print_bem(out):
@@ -660,6 +668,10 @@ def _build_parser() -> argparse.ArgumentParser:
                    help="high-thrust correction: Glauert/Spera a_c = 0.2 (Hansen, default) or Buhl (AeroDyn)")
     b.add_argument("--deck-geometry", action="store_true",
                    help="include the deck's precone and shaft tilt (default: vertical rotor as the paper)")
+    b.add_argument("--shear", type=float, default=0.0,
+                   help="power-law shear exponent about the hub height [-], 0..1 (default 0: uniform wind)")
+    b.add_argument("--sectors", type=int, default=None,
+                   help="azimuth sectors the loads are averaged over (default 1, or 8 with --shear)")
     COMMANDS["bem"] = (_cmd_bem, _print_bem)
     lo = sub.add_parser("loads", help="turbulent BEM loads, generalized per DOF")
     _common(lo, duration=True, seed=True)
