@@ -92,6 +92,60 @@ def test_uniform_blade_rotating_matches_an_independent_fe(uniform):
     assert red["blade_in_plane_hz"] == pytest.approx(f_edge, rel=0.01)
 
 
+def test_computed_shapes_of_a_uniform_blade_are_the_cantilever_mode(uniform):
+    """turbine/blade_modes.py on the uniform blade: in both directions the first mode is the
+    classical cantilever's phi = cosh bx - cos bx - s (sinh bx - sin bx) (tip = 1) within 1e-4,
+    and its Rayleigh frequency 1.8751^2 / (2 pi) sqrt(EI / (m L^4)) within 1e-4."""
+    from turbine.blade import blade_modal_properties
+    from turbine.modeshapes import mode_shapes
+    sec = uniform.sections
+    phi_in, phi_out = mode_shapes("computed", L, sections=sec)
+    b = BETA1 / L
+    s_ = (math.cosh(BETA1) + math.cos(BETA1)) / (math.sinh(BETA1) + math.sin(BETA1))
+    x = np.linspace(0.0, L, 301)
+    exact = np.cosh(b * x) - np.cos(b * x) - s_ * (np.sinh(b * x) - np.sin(b * x))
+    for phi in (phi_in, phi_out):
+        assert np.max(np.abs(phi(x) - exact / exact[-1])) < 1e-4
+        assert phi.slope(0.0) == pytest.approx(0.0, abs=1e-12)
+    mp = blade_modal_properties(sec, phi_in, phi_out, 0.0, 0.0)
+    assert mp.nonrotating_frequency_hz("in") == pytest.approx(_cantilever_hz(EI_EDGE), rel=1e-4)
+    assert mp.nonrotating_frequency_hz("out") == pytest.approx(_cantilever_hz(EI_FLAP), rel=1e-4)
+
+
+@pytest.fixture(scope="module")
+def iea_parked_multibody():
+    return mb_frequencies(load_turbine("iea15mw"), 0.0, MultibodyOptions())
+
+
+def test_iea15mw_parked_frequencies_of_both_models_agree(iea_parked_multibody):
+    """Issue 14: the IEA 15 MW parked, the reduced model (shapes computed from the deck's sections,
+    the default for a turbine other than the NREL 5 MW) against the multibody: within 2 % in flap
+    and edge (measured +0.6 %). Its lone blade within 0.2 % of an independent FE of the same
+    ElastoDyn sections (tests/beam_fe.py). The deck's own polynomials give a Rayleigh frequency above
+    that FE's, as any shape must, by 1.5 % in plane: that was the 2.2 % between the models."""
+    from scipy.linalg import eigh
+    from reduced_model import natural_frequencies, system_for
+    from turbine.case import Case
+    from turbine.devices import make_devices
+    tb = load_turbine("iea15mw")
+    assert tb.mode_shape_source == "computed"
+    red = natural_frequencies(system_for(Case(tb, make_devices("none", tb), rpm=0.0)))
+    for k in ("blade_in_plane_hz", "blade_out_of_plane_hz"):
+        assert red[k] == pytest.approx(iea_parked_multibody[k], rel=0.02)
+    b0 = tb.deck.blades[0]
+    fe, kind = blade_frequencies(b0.span_fraction * tb.blade_length_m, b0.mass_per_length, b0.edge_stiffness,
+                                 b0.flap_stiffness, b0.structural_twist_rad, n_el=200)
+    fe_in, fe_out = (next(f for f, d in zip(fe, kind) if d == want) for want in ("in", "out"))
+    bl = tb.blade
+    lone = np.sqrt(eigh(np.array([[bl.ke_in, bl.kc], [bl.kc, bl.ke_out]]), np.diag([bl.m2_in, bl.m2_out]),
+                        eigvals_only=True)) / (2 * math.pi)
+    assert lone[0] == pytest.approx(fe_out, rel=0.002)
+    assert lone[1] == pytest.approx(fe_in, rel=0.002)
+    deck = load_turbine("iea15mw", mode_shape_source="elastodyn").blade
+    assert deck.nonrotating_frequency_hz("in") > fe_in * 1.01
+    assert deck.nonrotating_frequency_hz("out") > fe_out
+
+
 def test_nrel_beamdyn_deck_is_the_report_blade_but_for_mass_and_shear(nrel):
     """The NREL 5 MW's BeamDyn deck (OpenFAST v5.0.0 example): bending, EA, GJ and twist equal to
     ElastoDyn + Table 2-1 station by station after the element means; its masses are the
@@ -233,11 +287,11 @@ def test_paper_refuses_another_turbine(capsys):
     assert "NREL 5 MW" in capsys.readouterr().err
 
 
-def test_iea15mw_multibody_spins_up():
+def test_iea15mw_multibody_spins_up(iea_parked_multibody):
     """A 121 m rotor: the raw node translations include the rigid rotation (up to the diameter),
     so the divergence bound must not read a half turn as a blow-up (it did: 200 m < 242 m)."""
     tb = load_turbine("iea15mw")
-    parked = mb_frequencies(tb, 0.0, MultibodyOptions())
+    parked = iea_parked_multibody
     f = mb_frequencies(tb, 7.56, MultibodyOptions(), decay_s=10.0)
     assert f["blade_out_of_plane_hz"] > parked["blade_out_of_plane_hz"]      # centrifugal stiffening
     assert f["blade_in_plane_hz"] == pytest.approx(parked["blade_in_plane_hz"], rel=0.05)
@@ -260,11 +314,20 @@ def _cp_table():
     return tsr, pitch, matrix("Power coefficient"), matrix("Thrust coefficient")
 
 
-@pytest.mark.parametrize("tsr,pitch", [(7.0, 0.0), (7.0, 5.0), (8.0, 0.0), (8.0, 2.0), (8.0, 5.0), (9.0, 5.0)])
+# How the ROSCO toolbox wrote Cp_Ct_Cq.IEA15MW.txt (its header: "Written on Jan-13-22 using the
+# ROSCO toolbox"): rosco/toolbox/turbine.py, load_blade_info, runs CCBlade on the AeroDyn blade with
+# the deck's precone and tilt, a power-law shear of exponent 0.2 ("NOTE: HARD CODED") about the hub
+# height TowerHt + Twr2Shft, loads averaged over 8 azimuth sectors, CCBlade's Buhl high-thrust
+# correction, and a straight blade (no precurve passed); CCBlade's Cp and Ct refer to pi (Rtip
+# cos precone)^2. Its hub loss moves these points by less than 0.1 % (measured), ours has none.
+IEA_TABLE_SHEAR, IEA_TABLE_SECTORS = 0.2, 8
+
+
+@pytest.mark.parametrize("tsr", [7.0, 8.0, 9.0, 10.0, 11.0])
+@pytest.mark.parametrize("pitch", [0.0, 2.0, 5.0])
 def test_iea15mw_bem_against_its_cp_ct_table(tsr, pitch):
-    """Our BEM with the deck's 4 deg cone and 6 deg tilt against the IEA's ROSCO Cp/Ct table: within
-    5 % (issue 14) at these points. Not at the design point TSR 9, pitch 0 (+7 %) nor TSR 10 (+15 %):
-    the table's model has the blade's 4 m pre-bend, ours a straight blade (README)."""
+    """Our BEM, set up as the table's was, against the IEA's ROSCO Cp/Ct table: within 5 % (issue 14)
+    over TSR 7-11 and pitch 0-5 deg, the design point TSR 9, pitch 0 included."""
     from turbine.bem import steady_rotor
     from turbine.loads import aero_for
     t, p, cp, ct = _cp_table()
@@ -272,10 +335,56 @@ def test_iea15mw_bem_against_its_cp_ct_table(tsr, pitch):
     assert t[i] == tsr and p[j] == pitch
     tb = load_turbine("iea15mw")
     aero = aero_for(tb)
-    rpm = tsr * 10.0 / aero.tip_radius_m * 30 / math.pi
-    r = steady_rotor(aero, 10.0, rpm, pitch, precone_deg=-tb.deck.precone_deg, tilt_deg=-tb.deck.shaft_tilt_deg)
+    wind = tb.operating.rated_wind_m_s
+    rpm = tsr * wind / aero.tip_radius_m * 30 / math.pi
+    r = steady_rotor(aero, wind, rpm, pitch, precone_deg=-tb.deck.precone_deg, tilt_deg=-tb.deck.shaft_tilt_deg,
+                     shear_exponent=IEA_TABLE_SHEAR, hub_height_m=tb.deck.tower_height_m + tb.deck.twr2shft_m,
+                     n_sector=IEA_TABLE_SECTORS, correction="buhl")
     assert r["cp"] == pytest.approx(cp[i, j], rel=0.05)
     assert r["ct"] == pytest.approx(ct[i, j], rel=0.05)
+
+
+def test_iea15mw_design_point_needs_buhls_correction_not_prebend():
+    """At TSR 9-11, pitch 0 the table's Cp falls; Spera's a_c = 0.2 keeps it rising (+5 % at TSR 9,
+    +12 % at TSR 10 against the table), Buhl's follows it - the table's straight-blade model has no
+    pre-bend, so pre-bend is not what separated the two."""
+    from turbine.bem import steady_rotor
+    from turbine.loads import aero_for
+    t, p, cp, _ = _cp_table()
+    tb = load_turbine("iea15mw")
+    aero = aero_for(tb)
+    j = int(np.argmin(abs(p)))
+    geo = dict(precone_deg=-tb.deck.precone_deg, tilt_deg=-tb.deck.shaft_tilt_deg, shear_exponent=IEA_TABLE_SHEAR,
+               hub_height_m=tb.deck.tower_height_m + tb.deck.twr2shft_m, n_sector=IEA_TABLE_SECTORS)
+    err = {}
+    for corr in ("spera", "buhl"):
+        err[corr] = [steady_rotor(aero, 10.0, x * 10.0 / aero.tip_radius_m * 30 / math.pi, 0.0, correction=corr,
+                                  **geo)["cp"] / cp[int(np.argmin(abs(t - x))), j] - 1 for x in (9.0, 10.0, 11.0)]
+    assert max(abs(e) for e in err["buhl"]) < 0.05
+    assert min(err["spera"]) > 0.05
+
+
+def test_bem_sectors_and_shear_invariants():
+    """Without shear or tilt every azimuth sees the same wind: 8 sectors give 1 sector's rotor
+    exactly; with tilt the first-order azimuth terms cancel over the sectors (8 and 16 agree); bad
+    settings name the field."""
+    from turbine.bem import steady_rotor
+    from turbine.loads import aero_for
+    tb = load_turbine("iea15mw")
+    aero = aero_for(tb)
+    one = steady_rotor(aero, 10.0, 7.0, 2.0, precone_deg=4.0)
+    eight = steady_rotor(aero, 10.0, 7.0, 2.0, precone_deg=4.0, n_sector=8)
+    assert eight["power_W"] == pytest.approx(one["power_W"], rel=1e-12)
+    assert eight["thrust_N"] == pytest.approx(one["thrust_N"], rel=1e-12)
+    t8 = steady_rotor(aero, 10.0, 7.0, 2.0, precone_deg=4.0, tilt_deg=6.0, n_sector=8)
+    t16 = steady_rotor(aero, 10.0, 7.0, 2.0, precone_deg=4.0, tilt_deg=6.0, n_sector=16)
+    assert t16["power_W"] == pytest.approx(t8["power_W"], rel=1e-3)
+    with pytest.raises(ModelInputError, match="n_sector"):
+        steady_rotor(aero, 10.0, 7.0, 2.0, n_sector=0)
+    with pytest.raises(ModelInputError, match="hub_height_m"):
+        steady_rotor(aero, 10.0, 7.0, 2.0, shear_exponent=0.2)
+    with pytest.raises(ModelInputError, match="hub_height_m"):
+        steady_rotor(aero, 10.0, 7.0, 2.0, shear_exponent=0.2, hub_height_m=50.0, n_sector=8)
 
 
 def test_cli_runs_and_validates_on_the_iea15mw(capsys, tmp_path):

@@ -59,7 +59,9 @@ def load_turbine(path=None, mode_shape_source: str = "auto",
                  tower_fa_hz: float | None = None, beamdyn=None) -> Turbine:
     """Read a deck (an ElastoDyn main file or a folder holding one; default the packaged NREL 5 MW).
     mode_shape_source: 'paper' (Eq. 49, fitted to the NREL 5 MW blade), 'elastodyn' (the deck's
-    polynomials) or 'auto': the paper's for the NREL 5 MW, the deck's for any other turbine.
+    polynomials), 'computed' (the first modes of the deck's own sections, turbine/blade_modes.py)
+    or 'auto': the paper's for the NREL 5 MW, computed for any other turbine (a deck's polynomials
+    can be off its own sections: the IEA 15 MW's edgewise one by +1.5 % in frequency).
     beamdyn: a BeamDyn main file for the blade's sections; default: one beside the ElastoDyn main
     file, if there is one (the packaged NREL 5 MW keeps its BeamDyn deck apart, in beamdyn/, so
     its multibody blade has the ElastoDyn masses the reduced model uses; pass it to use it)."""
@@ -80,7 +82,7 @@ def _load(main: str, mode_shape_source: str, tower_ss_hz: float | None, tower_fa
     deck = read_elastodyn_main(main)
     op = operating_data(deck)
     if mode_shape_source == "auto":
-        mode_shape_source = "paper" if op.name == "NREL 5 MW" else "elastodyn"
+        mode_shape_source = "paper" if op.name == "NREL 5 MW" else "computed"
     tower_ss_hz = op.tower_side_side_hz if tower_ss_hz is None else tower_ss_hz
     tower_fa_hz = op.tower_fore_aft_hz if tower_fa_hz is None else tower_fa_hz
     b0 = deck.blades[0]
@@ -92,7 +94,7 @@ def _load(main: str, mode_shape_source: str, tower_ss_hz: float | None, tower_fa
                             "blades differ; the reduced model needs three identical blades")
     length = deck.tip_radius_m - deck.hub_radius_m
     sec = blade_sections(b0, length, deck.hub_radius_m)
-    phi_in, phi_out = mode_shapes(mode_shape_source, length, b0)
+    phi_in, phi_out = mode_shapes(mode_shape_source, length, b0, sec)
     blade = blade_modal_properties(sec, phi_in, phi_out, b0.edge_damping_ratio, b0.flap_damping_ratio)
     tw = deck.tower
     nac = nacelle_tower(tw, deck.tower_height_m - deck.tower_base_height_m, deck.hub_mass_kg, deck.nacelle_mass_kg, blade,

@@ -1,4 +1,5 @@
-"""Blade mode shapes phi(x), normalised to 1 at the tip: the paper's (Eq. 49) or ElastoDyn's."""
+"""Blade mode shapes phi(x), normalised to 1 at the tip: the paper's (Eq. 49), ElastoDyn's, or
+computed from the sections (turbine/blade_modes.py)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -10,7 +11,7 @@ from .errors import ModelInputError
 
 __all__ = ["ModeShape", "mode_shapes", "MODE_SHAPE_SOURCES"]
 
-MODE_SHAPE_SOURCES = ("paper", "elastodyn")
+MODE_SHAPE_SOURCES = ("paper", "elastodyn", "computed")
 
 
 @dataclass(frozen=True)
@@ -34,8 +35,9 @@ class ModeShape:
         return np.polynomial.polynomial.polyval(np.asarray(x) / self.length_m, c) / self.length_m**2
 
 
-def mode_shapes(source: str, length_m: float, blade=None) -> tuple[ModeShape, ModeShape]:
-    """(in-plane, out-of-plane) shapes: 'paper' (Eq. 49) or 'elastodyn' (BldEdgSh, BldFl1Sh)."""
+def mode_shapes(source: str, length_m: float, blade=None, sections=None) -> tuple[ModeShape, ModeShape]:
+    """(in-plane, out-of-plane) shapes: 'paper' (Eq. 49), 'elastodyn' (BldEdgSh, BldFl1Sh) or
+    'computed' (the first modes of the BladeSections, turbine/blade_modes.py)."""
     if source == "paper":
         return (ModeShape(PAPER_PHI_IN, length_m, "paper Eq. 49 in-plane"),
                 ModeShape(PAPER_PHI_OUT, length_m, "paper Eq. 49 out-of-plane"))
@@ -44,4 +46,9 @@ def mode_shapes(source: str, length_m: float, blade=None) -> tuple[ModeShape, Mo
             raise ModelInputError("mode_shapes = 'elastodyn' needs an ElastoDyn blade deck")
         return (ModeShape((0.0, 0.0, *blade.edge1_shape), length_m, "ElastoDyn BldEdgSh"),
                 ModeShape((0.0, 0.0, *blade.flap1_shape), length_m, "ElastoDyn BldFl1Sh"))
+    if source == "computed":
+        if sections is None:
+            raise ModelInputError("mode_shapes = 'computed' needs the blade's sections")
+        from .blade_modes import computed_mode_shapes
+        return computed_mode_shapes(sections)
     raise ModelInputError(f"mode_shapes = {source!r} is not one of {', '.join(MODE_SHAPE_SOURCES)}")

@@ -92,6 +92,24 @@ class Check:
         return d
 
 
+def _deck_mode_shapes_finding(turbine) -> dict:
+    """How far the deck's mode-shape polynomials are from its own sections' first modes: the
+    Rayleigh frequency each polynomial gives on the sections against the FE mode's."""
+    from turbine.blade import blade_modal_properties
+    from turbine.blade_modes import blade_fe_modes
+    from turbine.modeshapes import mode_shapes
+    sec = turbine.sections
+    deck = blade_modal_properties(sec, *mode_shapes("elastodyn", sec.length_m, turbine.deck.blades[0]), 0.0, 0.0)
+    own = blade_modal_properties(sec, *mode_shapes("computed", sec.length_m, sections=sec), 0.0, 0.0)
+    gap = {d: deck.nonrotating_frequency_hz(d) / own.nonrotating_frequency_hz(d) - 1.0 for d in ("in", "out")}
+    return {"name": "turbine.deck_mode_shapes", "value": gap["in"], "unit": "",
+            "text": f"the deck's mode-shape polynomials on its own sections: in-plane Rayleigh frequency "
+                    f"{deck.nonrotating_frequency_hz('in'):.4f} Hz ({100 * gap['in']:+.1f} % against the sections' first "
+                    f"in-plane mode, {own.nonrotating_frequency_hz('in'):.4f} Hz), out-of-plane "
+                    f"{deck.nonrotating_frequency_hz('out'):.4f} Hz ({100 * gap['out']:+.1f} %); the reduced model uses "
+                    f"{turbine.mode_shape_source} shapes (--mode-shapes)"}
+
+
 def _rel(name, value, ref, tol_key, unit="", note=""):
     tol, why, src = TOLERANCES[tol_key]
     ok = bool(np.isfinite(value) and abs(value / ref - 1.0) <= tol)
@@ -533,11 +551,13 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         findings.append({"name": "turbine.not_the_papers", "value": None, "unit": "",
                          "text": f"{op.name}: the paper's blade frequencies (Table 1), mode shapes (Eq. 49), tuning "
                                  f"(6.67 rad/s) and vertical rotor are the NREL 5 MW's. Here: no checks against the "
-                                 f"paper's Table 1; the reduced model uses the deck's mode shapes; the dampers are "
+                                 f"paper's Table 1; the reduced model's mode shapes: {turbine.blade.phi_in.name}, "
+                                 f"{turbine.blade.phi_out.name}; the dampers are "
                                  f"tuned to this blade's own in-plane frequency, their stroke limit scaled by its "
                                  f"chord; precone {turbine.deck.precone_deg:g} deg and tilt {turbine.deck.shaft_tilt_deg:g} "
                                  f"deg are not modelled (vertical rotor, as the paper), nor any pre-bend; bands and "
                                  f"peak ranges scaled to its frequencies (bands_for)"})
+        findings.append(_deck_mode_shapes_finding(turbine))
     for model in ("reduced", "multibody"):
         for state in ("parked", "rotating"):
             for k in keys:
