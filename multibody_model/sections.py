@@ -3,7 +3,8 @@
 1. ``beamdyn``: the turbine's BeamDyn blade (turbine/beamdyn.py): the 6 x 6 stiffness, mass,
    inertias, twist and the stiffness-proportional damping mu of the deck; Exudyn's beam takes a
    diagonal section only, so couplings are condensed, turned into the twist or dropped, and the
-   mass-centre offsets dropped, each with its largest size stated (diagonal_section);
+   mass-centre offsets dropped, each with its largest size stated (turbine/beamdyn.py
+   diagonal_section, which the reduced model's sections share);
 2. ``report``: the ElastoDyn blade plus the NREL report's Table 2-1 (EA, GJ, rotary inertias),
    when the deck's stations are that table's (the NREL 5 MW);
 3. ``elastodyn``: the ElastoDyn blade plus the stated defaults of ELASTODYN_DEFAULTS for what it
@@ -33,11 +34,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from turbine.beamdyn import BEAMDYN_TO_SECTION_FRAME, beamdyn_to_section_frame, diagonal_section
 from turbine.errors import ModelInputError
 from turbine.report_table import read_report_blade_table
 
-__all__ = ["BladeBeamSections", "blade_beam_sections", "SHEAR_FACTOR", "ELASTODYN_DEFAULTS", "SECTION_SOURCES",
-           "beamdyn_to_exudyn", "diagonal_section"]
+__all__ = ["BladeBeamSections", "blade_beam_sections", "SHEAR_FACTOR", "ELASTODYN_DEFAULTS", "SECTION_SOURCES"]
 
 SHEAR_FACTOR = 10.0
 """GA = 10 EA where no deck gives the shear stiffness: shear negligible (the reduced model is
@@ -91,15 +92,6 @@ class BladeBeamSections:
     @property
     def ei_edge(self) -> np.ndarray:
         return self.stiffness[:, 5, 5]
-
-
-_R = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [-1.0, 0.0, 0.0]])   # x = z_l, y = -y_l, z = -x_l
-_T = np.block([[_R, np.zeros((3, 3))], [np.zeros((3, 3)), -_R]])        # strains with R, curvatures with det(R) R
-
-
-def beamdyn_to_exudyn(K_bd: np.ndarray) -> np.ndarray:
-    """A BeamDyn 6 x 6 sectional matrix (or a stack (..., 6, 6)) in this model's section frame."""
-    return _T @ np.asarray(K_bd) @ _T.T
 
 
 def _grid(L: float, n_elements: int, extra_nodes_m) -> np.ndarray:
@@ -197,39 +189,11 @@ def _from_elastodyn(turbine, x, flap_hz, edge_hz) -> BladeBeamSections:
                              (note,))
 
 
-def diagonal_section(Ke: np.ndarray) -> tuple[np.ndarray, float, dict]:
-    """Exudyn 1.13's geometrically exact beam takes a diagonal section stiffness only (measured:
-    any off-diagonal entry is refused). A coupled section (this model's frame, order of Exudyn)
-    is brought to the nearest diagonal one that keeps what the bending modes see:
-    1. the axial strain condensed out of the bending and torsion terms (no net axial force in
-       bending: the stiffness about the tension centre, K - k k^T / EA);
-    2. the bending block turned to its principal axes (the angle is added to the node's twist);
-    3. what remains off the diagonal (shear with torsion or bending: the shear-centre offsets)
-       dropped.
-    Returns (diagonal (6,), principal angle [rad] about local x, {what: largest relative size})."""
-    K = np.array(Ke, dtype=float)
-    K = 0.5 * (K + K.T)
-    size = lambda i, j: abs(K[i, j]) / np.sqrt(K[i, i] * K[j, j])
-    info = {"axial-bending/torsion": max(size(0, j) for j in (3, 4, 5)),
-            "bending-bending": size(4, 5),
-            "shear couplings": max(size(i, j) for i in (1, 2) for j in range(6) if j != i)}
-    ea = K[0, 0]
-    S = K[3:, 3:] - np.outer(K[3:, 0], K[0, 3:]) / ea       # torsion, bending y, bending z
-    # principal axes of the bending block [[EIy, Kyz], [Kyz, EIz]] (rotation about x by theta)
-    # the rotation nearest zero (|theta| <= 45 deg), so flap stays flap where EIy ~ EIz
-    theta = 0.5 * np.arctan(2 * S[1, 2] / (S[1, 1] - S[2, 2])) if S[1, 1] != S[2, 2] else 0.0
-    c, s_ = np.cos(theta), np.sin(theta)
-    Rb = np.array([[c, s_], [-s_, c]])
-    B = Rb @ S[1:, 1:] @ Rb.T
-    d = np.array([ea, K[1, 1], K[2, 2], S[0, 0], B[0, 0], B[1, 1]])
-    return d, float(theta), info
-
-
 def _from_beamdyn(turbine, x, bd) -> BladeBeamSections:
     L = turbine.blade_length_m
     xs = bd.eta * L
     m = _Means(x, xs)
-    Ke = beamdyn_to_exudyn(bd.stiffness)                       # (n_st, 6, 6)
+    Ke = beamdyn_to_section_frame(bd.stiffness)                # (n_st, 6, 6)
     diag = np.zeros((xs.size, 6))
     theta = np.zeros(xs.size)
     worst = {}
@@ -244,7 +208,8 @@ def _from_beamdyn(turbine, x, bd) -> BladeBeamSections:
     M = bd.mass
     mass = M[:, 0, 0]
     J_l = M[:, 3:, 3:]                                          # about x_l, y_l, z_l
-    J_e = np.einsum("ij,njk,lk->nil", _R, J_l, _R)              # a tensor: R J R^T
+    R = BEAMDYN_TO_SECTION_FRAME
+    J_e = np.einsum("ij,njk,lk->nil", R, J_l, R)                # a tensor: R J R^T
     # in the node frame, which is turned by theta about x (the principal axes of bending)
     c, s_ = np.cos(theta), np.sin(theta)
     Rx = np.zeros((xs.size, 3, 3))

@@ -2,6 +2,7 @@
 a BeamDyn deck / the report's table / ElastoDyn with stated defaults, and a uniform blade written
 by the test against the classical cantilever and an independent beam FE."""
 import math
+import os
 from dataclasses import replace
 from pathlib import Path
 
@@ -12,7 +13,8 @@ from beam_fe import blade_frequencies
 from deck_writer import write_uniform_deck
 from multibody_model import MultibodyOptions
 from multibody_model.frequencies import natural_frequencies as mb_frequencies
-from multibody_model.sections import ELASTODYN_DEFAULTS, beamdyn_to_exudyn, blade_beam_sections
+from multibody_model.sections import ELASTODYN_DEFAULTS, blade_beam_sections
+from turbine.beamdyn import beamdyn_to_section_frame, diagonal_section
 from turbine import load_turbine
 from turbine.deck import read_elastodyn_main
 from turbine.errors import DeckError, ModelInputError
@@ -189,7 +191,7 @@ def test_beamdyn_mapping_keeps_a_physical_offset_on_its_side():
     EA, EIf, EIe, d = 1e9, 2e8, 6e8, 0.3
     K = np.diag([1e8, 1e8, EA, EIe, EIf, 5e7])
     K[2, 4] = K[4, 2] = -EA * d
-    Ke = beamdyn_to_exudyn(K)
+    Ke = beamdyn_to_section_frame(K)
     # a strain state in BeamDyn components: axial 1e-4, curvature about y_l 1e-3 (flapwise)
     eps_bd = np.array([0, 0, 1e-4, 0, 1e-3, 0])
     # the same physical state in this model's frame: x = z_l, y = -y_l, z = -x_l (curvatures x -1)
@@ -253,7 +255,7 @@ def test_diagonal_section_is_the_stiffness_about_the_tension_centre_and_principa
     axes are turned by a: about the reference axis K = [[EA, EA e], [EA e, EI + EA e^2]] in
     (axial, bending about y), the bending block rotated by a. The diagonal section gets back EI_1,
     EI_2 about the tension centre and the angle a (closed form)."""
-    from multibody_model.sections import diagonal_section
+
     EA, EI1, EI2, e, a = 5e9, 2e9, 8e9, 0.4, np.radians(12.0)
     c, s_ = np.cos(a), np.sin(a)
     R = np.array([[c, -s_], [s_, c]])
@@ -434,3 +436,88 @@ def test_bad_beamdyn_deck_names_the_field(tmp_path, capsys):
     assert "station_total" in capsys.readouterr().err
     assert main(["frequencies", "--beamdyn", str(tmp_path / "missing.dat")]) == 2
     assert "--beamdyn" in capsys.readouterr().err
+
+
+def _write_fst(folder: Path, ed: Path, aero: Path, bd, comp_elast: int = 1) -> Path:
+    """An OpenFAST main file in OpenFAST's layout (value, label, description), paths relative to it."""
+    rel = lambda p: os.path.relpath(p, folder) if isinstance(p, Path) else p
+    lines = ["------- OpenFAST INPUT FILE -------------------------------------------", "written by the test",
+             "---------------------- SIMULATION CONTROL --------------------------------------",
+             "False         Echo            - Echo input data to <RootName>.ech (flag)",
+             "---------------------- FEATURE SWITCHES AND FLAGS ------------------------------",
+             f"{comp_elast:<13d} CompElast       - Compute structural dynamics (switch) {{1=ElastoDyn; 2=ElastoDyn + BeamDyn for blades}}",
+             "1             CompInflow      - Compute inflow wind velocities (switch)",
+             "2             CompAero        - Compute aerodynamic loads (switch) {2=AeroDyn v15}",
+             "---------------------- INPUT FILES ---------------------------------------------",
+             f'"{rel(ed)}"    EDFile          - Name of file containing ElastoDyn input parameters (quoted string)',
+             f'"{rel(bd)}"    BDBldFile(1)    - Name of file containing BeamDyn input parameters for blade 1 (quoted string)',
+             f'"{rel(bd)}"    BDBldFile(2)    - Name of file containing BeamDyn input parameters for blade 2 (quoted string)',
+             f'"{rel(aero)}"  AeroFile        - Name of file containing aerodynamic input parameters (quoted string)']
+    path = folder / "turbine.fst"
+    path.write_text("\n".join(lines) + "\n")
+    return path
+
+
+def test_an_fst_names_the_decks_and_its_beamdyn_blade(tmp_path, capsys):
+    """--turbine X.fst (or a folder holding one): ElastoDyn, AeroDyn and the BeamDyn blade from the
+    file names it holds (here the IEA 15 MW's, whose BeamDyn deck sits in another folder than its
+    ElastoDyn main file); the multibody then takes its sections from that BeamDyn deck.
+    'unused' BeamDyn with CompElast = 1 falls back to the ElastoDyn sections; a missing EDFile or
+    a BeamDyn blade CompElast = 2 needs but lacks is an error naming the field (CLI exit 2)."""
+    from validation.cli import main
+    data = ROOT / "turbine" / "data" / "iea15mw"
+    ed = data / "IEA-15-240-RWT-Monopile" / "IEA-15-240-RWT-Monopile_ElastoDyn.dat"
+    aero = data / "IEA-15-240-RWT-Monopile" / "IEA-15-240-RWT-Monopile_AeroDyn15.dat"
+    bd = data / "IEA-15-240-RWT" / "IEA-15-240-RWT_BeamDyn.dat"
+    (tmp_path / "a").mkdir()
+    fst = _write_fst(tmp_path / "a", ed, aero, bd)
+    tb = load_turbine(fst)
+    assert tb.deck.path == ed.resolve() and tb.beamdyn is not None and Path(tb.aerodyn_main) == aero.resolve()
+    assert load_turbine(tmp_path / "a").beamdyn is not None           # the folder holding the .fst
+    assert blade_beam_sections(tb, 24, 0.4, 0.7).source == "beamdyn"
+    from turbine.loads import aero_for
+    assert aero_for(tb).span_m.size > 10
+    (tmp_path / "b").mkdir()
+    assert load_turbine(_write_fst(tmp_path / "b", ed, aero, "unused")).beamdyn is None
+    (tmp_path / "c").mkdir()
+    bad = _write_fst(tmp_path / "c", ed, aero, "unused", comp_elast=2)
+    with pytest.raises(DeckError, match="BDBldFile"):
+        load_turbine(bad)
+    (tmp_path / "d").mkdir()
+    missing = _write_fst(tmp_path / "d", tmp_path / "nope.dat", aero, "unused")
+    assert main(["frequencies", "--turbine", str(missing), "--json"]) == 2
+    assert "EDFile" in capsys.readouterr().err
+
+
+def test_a_beamdyn_turbine_gives_both_models_the_same_blade(monkeypatch):
+    """With a BeamDyn deck the reduced model's sections come from it too (one blade for both models,
+    through the same diagonal_section): its mass is the deck's m over eta x L. On the IEA 15 MW,
+    parked, the reduced model is Euler-Bernoulli and the multibody's beam has the deck's shear
+    stiffness: with that made 100x (shear rigid) the two agree within 1 % in flap and edge; the
+    deck's shear flexibility lowers the beam's frequencies by more than 1 % (README: the gap it
+    leaves between the models)."""
+    import dataclasses
+    import multibody_model.sections as sections
+    from reduced_model import natural_frequencies, system_for
+    from turbine.case import Case
+    from turbine.devices import make_devices
+    bd_main = ROOT / "turbine/data/iea15mw/IEA-15-240-RWT/IEA-15-240-RWT_BeamDyn.dat"
+    tb = load_turbine("iea15mw", beamdyn=bd_main)
+    assert tb.sections.source == "beamdyn"
+    bd = tb.beamdyn
+    assert tb.blade.m0 == pytest.approx(np.trapezoid(bd.mass[:, 0, 0], bd.eta * tb.blade_length_m), rel=1e-4)
+    red = natural_frequencies(system_for(Case(tb, make_devices("none", tb), rpm=0.0)))
+    deck_shear = mb_frequencies(tb, 0.0, MultibodyOptions())
+    original = sections._from_beamdyn
+
+    def shear_rigid(turbine, x, bd_):
+        s = original(turbine, x, bd_)
+        K = s.stiffness.copy()
+        K[:, 1, 1] *= 100.0
+        K[:, 2, 2] *= 100.0
+        return dataclasses.replace(s, stiffness=K)
+    monkeypatch.setattr(sections, "_from_beamdyn", shear_rigid)
+    rigid = mb_frequencies(tb, 0.0, MultibodyOptions())
+    for k in ("blade_in_plane_hz", "blade_out_of_plane_hz"):
+        assert red[k] == pytest.approx(rigid[k], rel=0.01)
+        assert deck_shear[k] < 0.99 * rigid[k]

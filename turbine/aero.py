@@ -78,8 +78,9 @@ def _resolve_polar(deck: _Deck, name: str, root: Path) -> Path:
     raise DeckError(deck.path, "AFNames", f"names '{name}', which was not found under {root}")
 
 
-def load_rotor_aero(deck_root: Path, hub_radius_m: float, tip_radius_m: float) -> RotorAero:
-    main = find_aerodyn_main(deck_root)
+def load_rotor_aero(deck_root: Path, hub_radius_m: float, tip_radius_m: float, main: Path | None = None) -> RotorAero:
+    """The rotor of the AeroDyn main file `main`, or of the one found under deck_root."""
+    main = main if main is not None else find_aerodyn_main(deck_root)
     return _load(str(main), str(deck_root), hub_radius_m, tip_radius_m)
 
 

@@ -18,10 +18,13 @@ from pathlib import Path
 
 import numpy as np
 
+from .blade import BladeSections
 from .deck import _Deck, _resolve, find_decks
 from .errors import DeckError
+from .frames import twisted_stiffness
 
-__all__ = ["BeamDynBlade", "read_beamdyn", "find_beamdyn_main"]
+__all__ = ["BeamDynBlade", "read_beamdyn", "find_beamdyn_main", "BEAMDYN_TO_SECTION_FRAME",
+           "beamdyn_to_section_frame", "diagonal_section", "beamdyn_blade_sections"]
 
 _NUM = re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eEdD][-+]?\d+)?$")
 
@@ -127,3 +130,67 @@ def find_beamdyn_main(folder: Path) -> Path | None:
     if len(found) > 1:
         raise DeckError(folder, "BeamDyn main file", f"found {len(found)}, need at most one")
     return found[0] if found else None
+
+
+# --- the deck's section frame in this rotor's, and the nearest diagonal section -------------
+BEAMDYN_TO_SECTION_FRAME = np.array([[0.0, 0.0, 1.0], [0.0, -1.0, 0.0], [-1.0, 0.0, 0.0]])
+"""x = z_l, y = -y_l, z = -x_l: this rotor turns the other way from OpenFAST's, so its blade is the
+deck's mirror image (multibody_model/sections.py)."""
+_T = np.block([[BEAMDYN_TO_SECTION_FRAME, np.zeros((3, 3))],      # strains turn with R,
+               [np.zeros((3, 3)), -BEAMDYN_TO_SECTION_FRAME]])     # curvatures with det(R) R
+
+
+def beamdyn_to_section_frame(K_bd: np.ndarray) -> np.ndarray:
+    """A BeamDyn 6 x 6 sectional matrix (or a stack (..., 6, 6)) in the section frame of
+    turbine/frames.py, order [axial, shear along the chord, shear normal to it, torsion, bending
+    about the chord axis (flapwise), about the normal (edgewise)]."""
+    return _T @ np.asarray(K_bd) @ _T.T
+
+
+def diagonal_section(Ke: np.ndarray) -> tuple[np.ndarray, float, dict]:
+    """Exudyn 1.13's geometrically exact beam takes a diagonal section stiffness only (measured:
+    any off-diagonal entry is refused). A coupled section (this model's frame, order of Exudyn)
+    is brought to the nearest diagonal one that keeps what the bending modes see (the multibody's
+    beam and the reduced model's sections both use it):
+    1. the axial strain condensed out of the bending and torsion terms (no net axial force in
+       bending: the stiffness about the tension centre, K - k k^T / EA);
+    2. the bending block turned to its principal axes (the angle is added to the node's twist);
+    3. what remains off the diagonal (shear with torsion or bending: the shear-centre offsets)
+       dropped.
+    Returns (diagonal (6,), principal angle [rad] about local x, {what: largest relative size})."""
+    K = np.array(Ke, dtype=float)
+    K = 0.5 * (K + K.T)
+    size = lambda i, j: abs(K[i, j]) / np.sqrt(K[i, i] * K[j, j])
+    info = {"axial-bending/torsion": max(size(0, j) for j in (3, 4, 5)),
+            "bending-bending": size(4, 5),
+            "shear couplings": max(size(i, j) for i in (1, 2) for j in range(6) if j != i)}
+    ea = K[0, 0]
+    S = K[3:, 3:] - np.outer(K[3:, 0], K[0, 3:]) / ea       # torsion, bending y, bending z
+    # principal axes of the bending block [[EIy, Kyz], [Kyz, EIz]] (rotation about x by theta)
+    # the rotation nearest zero (|theta| <= 45 deg), so flap stays flap where EIy ~ EIz
+    theta = 0.5 * np.arctan(2 * S[1, 2] / (S[1, 1] - S[2, 2])) if S[1, 1] != S[2, 2] else 0.0
+    c, s_ = np.cos(theta), np.sin(theta)
+    Rb = np.array([[c, s_], [-s_, c]])
+    B = Rb @ S[1:, 1:] @ Rb.T
+    d = np.array([ea, K[1, 1], K[2, 2], S[0, 0], B[0, 0], B[1, 1]])
+    return d, float(theta), info
+
+
+def beamdyn_blade_sections(bd: BeamDynBlade, length_m: float, hub_radius_m: float,
+                           n_grid: int = 20001) -> BladeSections:
+    """The reduced model's sections from the BeamDyn blade, so both models carry the same blade:
+    mass m per length, the principal flap and edge stiffnesses of diagonal_section (about the
+    tension centre), the twist plus the principal-axis angle; stations at eta x length_m, as the
+    multibody's; linear between stations."""
+    xs = bd.eta * length_m
+    Ke = beamdyn_to_section_frame(bd.stiffness)
+    diag = np.zeros((xs.size, 6))
+    theta = np.zeros(xs.size)
+    for k in range(xs.size):
+        diag[k], theta[k], _ = diagonal_section(Ke[k])
+    x = np.linspace(0.0, length_m, n_grid)
+    mu = np.interp(x, xs, bd.mass[:, 0, 0])
+    ef, ee = np.interp(x, xs, diag[:, 4]), np.interp(x, xs, diag[:, 5])
+    beta = bd.twist_at(x / length_m) + np.interp(x, xs, theta)
+    ei_in, ei_out, ei_io = twisted_stiffness(ee, ef, beta)
+    return BladeSections(x, mu, ei_in, ei_out, ei_io, beta, hub_radius_m, source="beamdyn")

@@ -32,6 +32,7 @@ class BladeSections:
     ei_inout: np.ndarray      # [N m^2] product term (turbine/frames.py: < 0 for twist toward feather)
     twist_rad: np.ndarray     # [rad] structural twist, positive toward feather
     hub_radius_m: float
+    source: str = "elastodyn"  # the deck they come from: 'elastodyn' or 'beamdyn'
 
     @property
     def length_m(self) -> float:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 import numpy as np
 
@@ -69,7 +70,11 @@ def _bem_pitch(key: str, wind_m_s: float, turbine) -> float:
 
 
 def aero_for(turbine) -> RotorAero:
-    """The rotor aerodynamics of a turbine's deck (the AeroDyn files in its deck folder)."""
+    """The rotor aerodynamics of a turbine's deck (the AeroDyn main file its .fst names, else the
+    one in its deck folder)."""
+    if getattr(turbine, "aerodyn_main", ""):
+        main = Path(turbine.aerodyn_main)
+        return load_rotor_aero(main.parent, turbine.deck.hub_radius_m, turbine.deck.tip_radius_m, main=main)
     root = turbine.deck.path.parent
     # the packaged layout keeps elastodyn/, aerodyn/, airfoils/ side by side
     if not any(root.glob("*AeroDyn*")) and (root.parent / "aerodyn").is_dir():

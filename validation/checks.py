@@ -93,8 +93,8 @@ class Check:
 
 
 def _deck_mode_shapes_finding(turbine) -> dict:
-    """How far the deck's mode-shape polynomials are from its own sections' first modes: the
-    Rayleigh frequency each polynomial gives on the sections against the FE mode's."""
+    """How far the ElastoDyn deck's mode-shape polynomials are from the first modes of the blade's
+    sections: the Rayleigh frequency each polynomial gives on them against the FE mode's."""
     from turbine.blade import blade_modal_properties
     from turbine.blade_modes import blade_fe_modes
     from turbine.modeshapes import mode_shapes
@@ -103,7 +103,8 @@ def _deck_mode_shapes_finding(turbine) -> dict:
     own = blade_modal_properties(sec, *mode_shapes("computed", sec.length_m, sections=sec), 0.0, 0.0)
     gap = {d: deck.nonrotating_frequency_hz(d) / own.nonrotating_frequency_hz(d) - 1.0 for d in ("in", "out")}
     return {"name": "turbine.deck_mode_shapes", "value": gap["in"], "unit": "",
-            "text": f"the deck's mode-shape polynomials on its own sections: in-plane Rayleigh frequency "
+            "text": f"the ElastoDyn deck's mode-shape polynomials on the blade both models carry ({sec.source} "
+                    f"sections): in-plane Rayleigh frequency "
                     f"{deck.nonrotating_frequency_hz('in'):.4f} Hz ({100 * gap['in']:+.1f} % against the sections' first "
                     f"in-plane mode, {own.nonrotating_frequency_hz('in'):.4f} Hz), out-of-plane "
                     f"{deck.nonrotating_frequency_hz('out'):.4f} Hz ({100 * gap['out']:+.1f} %); the reduced model uses "
@@ -829,5 +830,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     passed = all(c.passed or c.indicative for c in checks)
     return dict(checks=checks, findings=findings, calibrations=calibrations, detuning=detuning, frequencies=freqs, campbell=campbell, metrics=metrics,
                 damping=damping, formulation=formulation, multibody_sections=freqs["multibody"]["parked"].get("sections"),
+                reduced_blade={"sections": turbine.sections.source,
+                               "mode_shapes": [turbine.blade.phi_in.name, turbine.blade.phi_out.name]},
                 runs=runs, loads=loads, passed=passed, wall_s=time.perf_counter() - t_start,
                 plan=asdict(plan), n_elements=mbo.n_elements, workers=max(workers, 1))

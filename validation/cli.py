@@ -78,6 +78,11 @@ def _rpm(args) -> float:
 
 
 # --- frequencies ----------------------------------------------------------------------------
+def _reduced_blade(tb) -> dict:
+    """Which blade the reduced model carries: the sections' deck and the mode shapes."""
+    return {"sections": tb.sections.source, "mode_shapes": [tb.blade.phi_in.name, tb.blade.phi_out.name]}
+
+
 def _cmd_frequencies(args) -> tuple[int, dict]:
     from reduced_model import natural_frequencies, system_for
     from turbine.case import Case
@@ -111,6 +116,8 @@ def _cmd_frequencies(args) -> tuple[int, dict]:
         entry = {k: at[k] for k in ("blade_in_plane_hz", "blade_out_of_plane_hz",
                                     "tower_side_side_hz", "tower_fore_aft_hz")}
         entry["rpm"] = rpm
+        if name == "reduced":
+            entry["blade"] = _reduced_blade(tb)
         entry["parked"] = res["parked"]
         entry["rotating"] = res["rotating"]
         entry["change_with_speed_percent"] = {
@@ -454,7 +461,7 @@ def _cmd_validate(args) -> tuple[int, dict]:
                            for f in v["findings"]],
               "frequencies": v["frequencies"], "campbell": v["campbell"], "quick": bool(args.quick),
               "plan": v["plan"], "seed": plan.seed, "n_elements": v["n_elements"], "wall_s": v["wall_s"],
-              "multibody_sections": v.get("multibody_sections"),
+              "multibody_sections": v.get("multibody_sections"), "reduced_blade": v.get("reduced_blade"),
               "report": str(out_dir / "report.md"), "rrd": str(rrd), "parquet": str(rrd.with_suffix(".parquet"))}
     return (EXIT_OK if v["passed"] else EXIT_CHECK_FAILED), result
 

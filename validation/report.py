@@ -149,6 +149,9 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
     sec = v.get("multibody_sections")
     if sec:
         out += [f"Multibody blade sections: **{sec['source']}** — " + "; ".join(sec["notes"]) + ".", ""]
+    red = v.get("reduced_blade")
+    if red:
+        out += [f"Reduced model blade sections: **{red['sections']}**; mode shapes: " + ", ".join(red["mode_shapes"]) + ".", ""]
     out += ["## Findings", ""]
     for f in v["findings"]:
         out.append(f"- **{f['name']}**: {f['text']}")

@@ -1,0 +1,55 @@
+"""The OpenFAST main input file (.fst): which ElastoDyn, AeroDyn and BeamDyn decks a turbine uses.
+
+Only the file names are read (EDFile, AeroFile, BDBldFile(1), CompElast); paths are relative to
+the .fst, as OpenFAST takes them. A BeamDyn blade named by the .fst is used for the multibody
+sections whenever the file exists, whatever CompElast says (ElastoDyn's CompElast = 1 decks still
+name their BeamDyn blade); with CompElast = 2 it must exist.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from .deck import _Deck, _resolve
+from .errors import DeckError
+
+__all__ = ["FastMain", "read_fst"]
+
+_UNUSED = {"", "unused", "none"}
+
+
+@dataclass(frozen=True)
+class FastMain:
+    path: Path
+    elastodyn: Path
+    aerodyn: Path | None      # None when CompAero = 0 or the name is "unused"
+    beamdyn: Path | None      # BDBldFile(1), when it names an existing file
+    comp_elast: int
+
+
+def _optional(d: _Deck, label: str, required: bool) -> Path | None:
+    if not d.has(label):
+        if required:
+            raise DeckError(d.path, label, "missing")
+        return None
+    name = d.string(label)
+    if name.lower() in _UNUSED:
+        if required:
+            raise DeckError(d.path, label, f"is '{name}', but the deck needs it")
+        return None
+    p = (d.path.parent / name).resolve()
+    if not p.is_file():
+        if required:
+            raise DeckError(d.path, label, f"names '{name}', which does not exist (looked at {p})")
+        return None
+    return p
+
+
+def read_fst(path) -> FastMain:
+    d = _Deck(path)
+    comp_elast = d.int("CompElast", lo=1)
+    if comp_elast > 3:
+        raise DeckError(d.path, "CompElast", f"value {comp_elast} is not 1 (ElastoDyn), 2 (BeamDyn) or 3")
+    comp_aero = d.int("CompAero", lo=0) if d.has("CompAero") else 2
+    return FastMain(d.path, _resolve(d, "EDFile"), _optional(d, "AeroFile", comp_aero == 2),
+                    _optional(d, "BDBldFile(1)", comp_elast == 2), comp_elast)
