@@ -34,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from turbine.beamdyn import BEAMDYN_TO_SECTION_FRAME, beamdyn_to_section_frame, diagonal_section
+from turbine.beamdyn import BEAMDYN_TO_SECTION_FRAME, principal_sections
 from turbine.errors import ModelInputError
 from turbine.report_table import read_report_blade_table
 
@@ -193,14 +193,7 @@ def _from_beamdyn(turbine, x, bd) -> BladeBeamSections:
     L = turbine.blade_length_m
     xs = bd.eta * L
     m = _Means(x, xs)
-    Ke = beamdyn_to_section_frame(bd.stiffness)                # (n_st, 6, 6)
-    diag = np.zeros((xs.size, 6))
-    theta = np.zeros(xs.size)
-    worst = {}
-    for k in range(xs.size):
-        diag[k], theta[k], info = diagonal_section(Ke[k])
-        for what, v in info.items():
-            worst[what] = max(worst.get(what, 0.0), v)
+    diag, theta, worst = principal_sections(bd)
     n = x.size - 1
     K = np.zeros((n, 6, 6))
     for i in range(6):                                          # EA, GA, GJ in series: harmonic

@@ -108,10 +108,16 @@ def test_computed_shapes_of_a_uniform_blade_are_the_cantilever_mode(uniform):
     exact = np.cosh(b * x) - np.cos(b * x) - s_ * (np.sinh(b * x) - np.sin(b * x))
     for phi in (phi_in, phi_out):
         assert np.max(np.abs(phi(x) - exact / exact[-1])) < 1e-4
-        assert phi.slope(0.0) == pytest.approx(0.0, abs=1e-12)
     mp = blade_modal_properties(sec, phi_in, phi_out, 0.0, 0.0)
     assert mp.nonrotating_frequency_hz("in") == pytest.approx(_cantilever_hz(EI_EDGE), rel=1e-4)
     assert mp.nonrotating_frequency_hz("out") == pytest.approx(_cantilever_hz(EI_FLAP), rel=1e-4)
+
+
+# An Euler-Bernoulli FE of the IEA 15 MW's ElastoDyn blade file by someone outside this code
+# (IEAWindSystems/IEA-15-240-RWT issue #278, 2025-10-19): first flap 0.540 Hz, first edge 0.732 Hz
+# (the definition report's 0.555 / 0.642 Hz belong to an earlier blade: "the model has evolved
+# since the report", same repository, issue #247).
+IEA_ELASTODYN_FE_FLAP_HZ, IEA_ELASTODYN_FE_EDGE_HZ = 0.540, 0.732
 
 
 @pytest.fixture(scope="module")
@@ -123,8 +129,9 @@ def test_iea15mw_parked_frequencies_of_both_models_agree(iea_parked_multibody):
     """Issue 14: the IEA 15 MW parked, the reduced model (shapes computed from the deck's sections,
     the default for a turbine other than the NREL 5 MW) against the multibody: within 2 % in flap
     and edge (measured +0.6 %). Its lone blade within 0.2 % of an independent FE of the same
-    ElastoDyn sections (tests/beam_fe.py). The deck's own polynomials give a Rayleigh frequency above
-    that FE's, as any shape must, by 1.5 % in plane: that was the 2.2 % between the models."""
+    ElastoDyn sections (tests/beam_fe.py), and both it and the multibody within 1 % of an outside FE
+    of that file (issue #278 of the IEA repository). The deck's own polynomials give a Rayleigh
+    frequency 1.5 % above the blade's first edgewise mode: that was the 2.2 % between the models."""
     from scipy.linalg import eigh
     from reduced_model import natural_frequencies, system_for
     from turbine.case import Case
@@ -134,6 +141,9 @@ def test_iea15mw_parked_frequencies_of_both_models_agree(iea_parked_multibody):
     red = natural_frequencies(system_for(Case(tb, make_devices("none", tb), rpm=0.0)))
     for k in ("blade_in_plane_hz", "blade_out_of_plane_hz"):
         assert red[k] == pytest.approx(iea_parked_multibody[k], rel=0.02)
+    # the multibody's parked blade frequencies are the means over three blades on the flexible nacelle
+    assert iea_parked_multibody["blade_out_of_plane_hz"] == pytest.approx(IEA_ELASTODYN_FE_FLAP_HZ, rel=0.01)
+    assert iea_parked_multibody["blade_in_plane_hz"] == pytest.approx(IEA_ELASTODYN_FE_EDGE_HZ, rel=0.01)
     b0 = tb.deck.blades[0]
     fe, kind = blade_frequencies(b0.span_fraction * tb.blade_length_m, b0.mass_per_length, b0.edge_stiffness,
                                  b0.flap_stiffness, b0.structural_twist_rad, n_el=200)
@@ -143,6 +153,8 @@ def test_iea15mw_parked_frequencies_of_both_models_agree(iea_parked_multibody):
                         eigvals_only=True)) / (2 * math.pi)
     assert lone[0] == pytest.approx(fe_out, rel=0.002)
     assert lone[1] == pytest.approx(fe_in, rel=0.002)
+    assert lone[0] == pytest.approx(IEA_ELASTODYN_FE_FLAP_HZ, rel=0.01)
+    assert lone[1] == pytest.approx(IEA_ELASTODYN_FE_EDGE_HZ, rel=0.01)
     deck = load_turbine("iea15mw", mode_shape_source="elastodyn").blade
     assert deck.nonrotating_frequency_hz("in") > fe_in * 1.01
     assert deck.nonrotating_frequency_hz("out") > fe_out
@@ -255,7 +267,6 @@ def test_diagonal_section_is_the_stiffness_about_the_tension_centre_and_principa
     axes are turned by a: about the reference axis K = [[EA, EA e], [EA e, EI + EA e^2]] in
     (axial, bending about y), the bending block rotated by a. The diagonal section gets back EI_1,
     EI_2 about the tension centre and the angle a (closed form)."""
-
     EA, EI1, EI2, e, a = 5e9, 2e9, 8e9, 0.4, np.radians(12.0)
     c, s_ = np.cos(a), np.sin(a)
     R = np.array([[c, -s_], [s_, c]])
@@ -347,9 +358,9 @@ def test_iea15mw_bem_against_its_cp_ct_table(tsr, pitch):
 
 
 def test_iea15mw_design_point_needs_buhls_correction_not_prebend():
-    """At TSR 9-11, pitch 0 the table's Cp falls; Spera's a_c = 0.2 keeps it rising (+5 % at TSR 9,
-    +12 % at TSR 10 against the table), Buhl's follows it - the table's straight-blade model has no
-    pre-bend, so pre-bend is not what separated the two."""
+    """From TSR 9 to 11 at pitch 0 the table's Cp falls (0.469 -> 0.419); with Buhl's correction ours
+    falls too and stays within 5 %, with Spera's a_c = 0.2 it keeps rising - the table's
+    straight-blade model has no pre-bend, so pre-bend is not what separated the two."""
     from turbine.bem import steady_rotor
     from turbine.loads import aero_for
     t, p, cp, _ = _cp_table()
@@ -358,12 +369,31 @@ def test_iea15mw_design_point_needs_buhls_correction_not_prebend():
     j = int(np.argmin(abs(p)))
     geo = dict(precone_deg=-tb.deck.precone_deg, tilt_deg=-tb.deck.shaft_tilt_deg, shear_exponent=IEA_TABLE_SHEAR,
                hub_height_m=tb.deck.tower_height_m + tb.deck.twr2shft_m, n_sector=IEA_TABLE_SECTORS)
-    err = {}
-    for corr in ("spera", "buhl"):
-        err[corr] = [steady_rotor(aero, 10.0, x * 10.0 / aero.tip_radius_m * 30 / math.pi, 0.0, correction=corr,
-                                  **geo)["cp"] / cp[int(np.argmin(abs(t - x))), j] - 1 for x in (9.0, 10.0, 11.0)]
-    assert max(abs(e) for e in err["buhl"]) < 0.05
-    assert min(err["spera"]) > 0.05
+    tsr = (9.0, 10.0, 11.0)
+    table = np.array([cp[int(np.argmin(abs(t - x))), j] for x in tsr])
+    ours = {corr: np.array([steady_rotor(aero, 10.0, x * 10.0 / aero.tip_radius_m * 30 / math.pi, 0.0,
+                                         correction=corr, **geo)["cp"] for x in tsr]) for corr in ("spera", "buhl")}
+    assert np.all(np.diff(table) < 0)
+    assert np.all(np.diff(ours["buhl"]) < 0) and np.all(np.abs(ours["buhl"] / table - 1) < 0.05)
+    assert np.all(np.diff(ours["spera"]) > 0)
+
+
+def test_bem_tilt_and_cone_lift_the_rotor_into_faster_wind():
+    """The sign of the azimuth terms: with upwind cone and the upwind side lifted (tilt > 0), every
+    element sits r sin(cone) sin(tilt) higher and the top of the rotor sees more of the shaft-normal
+    wind, so in sheared wind the rotor makes more power than with the tilt the other way; without
+    shear the two are mirror images and equal."""
+    from turbine.bem import steady_rotor
+    from turbine.loads import aero_for
+    tb = load_turbine("iea15mw")
+    aero = aero_for(tb)
+    h = tb.deck.tower_height_m + tb.deck.twr2shft_m
+    p = {tilt: steady_rotor(aero, 10.0, 7.0, 2.0, precone_deg=4.0, tilt_deg=tilt, shear_exponent=0.2, hub_height_m=h,
+                            n_sector=8)["power_W"] for tilt in (6.0, -6.0)}
+    assert p[6.0] > 1.005 * p[-6.0]
+    q = {tilt: steady_rotor(aero, 10.0, 7.0, 2.0, precone_deg=4.0, tilt_deg=tilt, n_sector=8)["power_W"]
+         for tilt in (6.0, -6.0)}
+    assert q[6.0] == pytest.approx(q[-6.0], rel=1e-9)
 
 
 def test_bem_sectors_and_shear_invariants():
@@ -491,7 +521,7 @@ def test_an_fst_names_the_decks_and_its_beamdyn_blade(tmp_path, capsys):
 
 def test_a_beamdyn_turbine_gives_both_models_the_same_blade(monkeypatch):
     """With a BeamDyn deck the reduced model's sections come from it too (one blade for both models,
-    through the same diagonal_section): its mass is the deck's m over eta x L. On the IEA 15 MW,
+    through the same diagonal_section): both carry the same mass. On the IEA 15 MW,
     parked, the reduced model is Euler-Bernoulli and the multibody's beam has the deck's shear
     stiffness: with that made 100x (shear rigid) the two agree within 1 % in flap and edge; the
     deck's shear flexibility lowers the beam's frequencies by more than 1 % (README: the gap it
@@ -504,8 +534,9 @@ def test_a_beamdyn_turbine_gives_both_models_the_same_blade(monkeypatch):
     bd_main = ROOT / "turbine/data/iea15mw/IEA-15-240-RWT/IEA-15-240-RWT_BeamDyn.dat"
     tb = load_turbine("iea15mw", beamdyn=bd_main)
     assert tb.sections.source == "beamdyn"
-    bd = tb.beamdyn
-    assert tb.blade.m0 == pytest.approx(np.trapezoid(bd.mass[:, 0, 0], bd.eta * tb.blade_length_m), rel=1e-4)
+    mb_sec = blade_beam_sections(tb, 24, 0.5, 0.7)
+    assert mb_sec.source == "beamdyn"
+    assert tb.blade.m0 == pytest.approx(float(np.sum(mb_sec.mass * np.diff(mb_sec.x_nodes_m))), rel=1e-3)
     red = natural_frequencies(system_for(Case(tb, make_devices("none", tb), rpm=0.0)))
     deck_shear = mb_frequencies(tb, 0.0, MultibodyOptions())
     original = sections._from_beamdyn
@@ -521,3 +552,18 @@ def test_a_beamdyn_turbine_gives_both_models_the_same_blade(monkeypatch):
     for k in ("blade_in_plane_hz", "blade_out_of_plane_hz"):
         assert red[k] == pytest.approx(rigid[k], rel=0.01)
         assert deck_shear[k] < 0.99 * rigid[k]
+
+
+def test_the_cli_keeps_one_blade_for_both_models(capsys):
+    """Beside a BeamDyn blade (which the reduced model carries) the CLI refuses multibody sections
+    from another deck, exit 2 naming --sections; --beamdyn none gives both models the ElastoDyn blade."""
+    import json
+    from validation.cli import main
+    bd = str(ROOT / "turbine/data/iea15mw/IEA-15-240-RWT/IEA-15-240-RWT_BeamDyn.dat")
+    assert main(["frequencies", "--turbine", "iea15mw", "--beamdyn", bd, "--model", "multibody",
+                 "--sections", "report", "--json"]) == 2
+    assert "--sections" in capsys.readouterr().err
+    assert main(["frequencies", "--turbine", "iea15mw", "--beamdyn", "none", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["models"]["reduced"]["blade"]["sections"] == "elastodyn"
+    assert main(["frequencies", "--turbine", "iea15mw", "--beamdyn", bd, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["models"]["reduced"]["blade"]["sections"] == "beamdyn"

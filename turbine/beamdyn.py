@@ -24,7 +24,7 @@ from .errors import DeckError
 from .frames import twisted_stiffness
 
 __all__ = ["BeamDynBlade", "read_beamdyn", "find_beamdyn_main", "BEAMDYN_TO_SECTION_FRAME",
-           "beamdyn_to_section_frame", "diagonal_section", "beamdyn_blade_sections"]
+           "beamdyn_to_section_frame", "diagonal_section", "principal_sections", "beamdyn_blade_sections"]
 
 _NUM = re.compile(r"^[-+]?(?:\d+\.?\d*|\.\d+)(?:[eEdD][-+]?\d+)?$")
 
@@ -176,6 +176,18 @@ def diagonal_section(Ke: np.ndarray) -> tuple[np.ndarray, float, dict]:
     return d, float(theta), info
 
 
+def principal_sections(bd: BeamDynBlade) -> tuple[np.ndarray, np.ndarray, dict]:
+    """diagonal_section at every station: (diagonal (n, 6), principal angle (n,) [rad], the
+    largest relative size of each coupling dropped or condensed)."""
+    Ke = beamdyn_to_section_frame(bd.stiffness)
+    diag, theta, worst = np.zeros((bd.eta.size, 6)), np.zeros(bd.eta.size), {}
+    for k in range(bd.eta.size):
+        diag[k], theta[k], info = diagonal_section(Ke[k])
+        for what, v in info.items():
+            worst[what] = max(worst.get(what, 0.0), v)
+    return diag, theta, worst
+
+
 def beamdyn_blade_sections(bd: BeamDynBlade, length_m: float, hub_radius_m: float,
                            n_grid: int = 20001) -> BladeSections:
     """The reduced model's sections from the BeamDyn blade, so both models carry the same blade:
@@ -183,11 +195,7 @@ def beamdyn_blade_sections(bd: BeamDynBlade, length_m: float, hub_radius_m: floa
     tension centre), the twist plus the principal-axis angle; stations at eta x length_m, as the
     multibody's; linear between stations."""
     xs = bd.eta * length_m
-    Ke = beamdyn_to_section_frame(bd.stiffness)
-    diag = np.zeros((xs.size, 6))
-    theta = np.zeros(xs.size)
-    for k in range(xs.size):
-        diag[k], theta[k], _ = diagonal_section(Ke[k])
+    diag, theta, _ = principal_sections(bd)
     x = np.linspace(0.0, length_m, n_grid)
     mu = np.interp(x, xs, bd.mass[:, 0, 0])
     ef, ee = np.interp(x, xs, diag[:, 4]), np.interp(x, xs, diag[:, 5])

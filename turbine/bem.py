@@ -161,6 +161,8 @@ def steady_rotor(aero: RotorAero, wind_m_s: float, rpm: float, pitch_deg: float,
     with the hub-height wind, the rotor of the paper (precone_deg > 0 cones the blades upwind, tilt_deg > 0 lifts the rotor's
     upwind side). Cp and Ct refer to the area the coned tips sweep, pi (R cos precone)^2.
     """
+    if int(n_sector) != n_sector:
+        raise ModelInputError(f"n_sector = {n_sector!r} is not a whole number of azimuths")
     n_sector = int(check_range("n_sector", n_sector, 1, 360))
     check_range("shear_exponent", shear_exponent, 0.0, 1.0)
     if shear_exponent and (hub_height_m is None or n_sector < 2):

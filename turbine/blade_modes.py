@@ -1,14 +1,15 @@
 """The blade's own first flap and edge modes, computed from its sections (what BModes does for
 ElastoDyn), kept as the finite-element shapes themselves.
 
-A deck's mode-shape polynomials are only as good as the model that produced them and as the
-polynomial form allows: on the IEA 15 MW, with the deck's own mass and stiffness, the deck's
-edgewise polynomial gives a Rayleigh frequency 1.5 % above the blade's first edgewise mode, and
-even the best sixth-order fit of that mode (ElastoDyn's form, tip = 1) still 1.4 % (measured):
-the stiff root and soft outer blade need more than five coefficients. So the shapes here are the
-clamped, non-rotating, twisted blade's modes themselves, from Euler-Bernoulli finite elements
-(cubic Hermite, two bending directions coupled by the twist) on the reduced model's own sections
-(turbine/blade.py: EI_in, EI_out, EI_inout, mass), interpolated exactly as the elements do.
+A deck's mode-shape polynomials are only as good as the fit that produced them: on the IEA 15 MW,
+with the deck's own mass and stiffness, the deck's edgewise polynomial gives a one-direction
+Rayleigh frequency of 0.7390 Hz, 1.6 % above the 0.7273 Hz of the blade's own first edgewise
+shape; a least-squares fit of that shape in ElastoDyn's form (x^2..x^6, tip = 1) still 0.7379 Hz,
+while the best polynomial of that form (the Ritz minimum) would give 0.7305 Hz (measured). The
+shapes here need no fit: they are the clamped, non-rotating, twisted blade's modes, from
+Euler-Bernoulli finite elements (cubic Hermite, two bending directions coupled by the twist) on
+the reduced model's own sections (turbine/blade.py: EI_in, EI_out, EI_inout, mass), interpolated
+exactly as the elements do.
 """
 from __future__ import annotations
 

@@ -1,6 +1,7 @@
 """The turbine definition both models start from: decks in, typed and derived properties out."""
 from __future__ import annotations
 
+import sys
 from dataclasses import dataclass
 from functools import lru_cache
 from importlib import resources
@@ -37,6 +38,10 @@ class Turbine:
     operating: OperatingData | None = None   # rated speed, hub height, pitch schedule... (turbine/operating.py)
     aerodyn_main: str = ""            # the AeroDyn main file an .fst names; default: found in the deck folder
 
+    def blade_description(self) -> dict:
+        """The blade the reduced model carries (the multibody's default is the same deck's)."""
+        return {"sections": self.sections.source, "mode_shapes": [self.blade.phi_in.name, self.blade.phi_out.name]}
+
     @property
     def blade_length_m(self) -> float:
         return self.deck.tip_radius_m - self.deck.hub_radius_m
@@ -64,19 +69,24 @@ def load_turbine(path=None, mode_shape_source: str = "auto",
     mode_shape_source: 'paper' (Eq. 49, fitted to the NREL 5 MW blade), 'elastodyn' (the deck's
     polynomials), 'computed' (the first modes of the deck's own sections, turbine/blade_modes.py)
     or 'auto': the paper's for the NREL 5 MW, computed for any other turbine (a deck's polynomials
-    can be off its own sections: the IEA 15 MW's edgewise one by +1.5 % in frequency).
-    beamdyn: a BeamDyn main file for the blade's sections; default: the one an .fst names
-    (BDBldFile(1)), else one beside the ElastoDyn main file, if there is one (the packaged NREL 5 MW keeps its BeamDyn deck apart, in beamdyn/, so
-    its multibody blade has the ElastoDyn masses the reduced model uses; pass it to use it)."""
+    can be off its own sections: the IEA 15 MW's edgewise one by +1.6 % in Rayleigh frequency).
+    beamdyn: a BeamDyn main file for the blade's sections, in both models ("" for none); default:
+    the one an .fst names (BDBldFile(1)), else one beside the ElastoDyn main file, if any (the
+    packaged NREL 5 MW keeps its BeamDyn deck apart, in beamdyn/, so that its blade has the
+    ElastoDyn masses of the paper's model; pass it to use it)."""
     if isinstance(path, str) and path.lower() in packaged_turbines():
         path = packaged_turbines()[path.lower()]
     path = Path(path) if path is not None else packaged_deck_dir()
     fst = _fst_of(path)
     main = fst.elastodyn if fst else find_elastodyn_main(path)
     if beamdyn is not None:
-        beamdyn = str(Path(beamdyn).resolve())
+        beamdyn = str(Path(beamdyn).resolve()) if str(beamdyn) else ""      # "": the ElastoDyn blade
     elif fst:
         beamdyn = str(fst.beamdyn) if fst.beamdyn else ""
+        if beamdyn and fst.comp_elast == 1:
+            print(f"ccatmd: note: {fst.path.name} runs ElastoDyn's blade (CompElast = 1) but names the BeamDyn "
+                  f"blade {fst.beamdyn.name}: both models carry the BeamDyn blade (--beamdyn none: ElastoDyn's)",
+                  file=sys.stderr)
     else:
         found = find_beamdyn_main(Path(main).parent)
         beamdyn = str(found) if found is not None else ""

@@ -48,7 +48,7 @@ def steady_pitch_deg(wind_m_s: float, turbine=None) -> float:
         return op.steady_pitch_deg(wind_m_s)
     if op.rated_power_w is None:
         return 0.0
-    return _bem_pitch(str(turbine.deck.path), float(wind_m_s), turbine)
+    return _bem_pitch(f"{turbine.deck.path}|{getattr(turbine, 'aerodyn_main', '')}", float(wind_m_s), turbine)
 
 
 _PITCH_CACHE: dict = {}

@@ -94,21 +94,23 @@ class Check:
 
 def _deck_mode_shapes_finding(turbine) -> dict:
     """How far the ElastoDyn deck's mode-shape polynomials are from the first modes of the blade's
-    sections: the Rayleigh frequency each polynomial gives on them against the FE mode's."""
+    sections: the one-direction Rayleigh frequency each polynomial gives on them against the one
+    the sections' own first mode shape gives (and the coupled FE mode's, for reference)."""
     from turbine.blade import blade_modal_properties
-    from turbine.blade_modes import blade_fe_modes
     from turbine.modeshapes import mode_shapes
     sec = turbine.sections
     deck = blade_modal_properties(sec, *mode_shapes("elastodyn", sec.length_m, turbine.deck.blades[0]), 0.0, 0.0)
-    own = blade_modal_properties(sec, *mode_shapes("computed", sec.length_m, sections=sec), 0.0, 0.0)
-    gap = {d: deck.nonrotating_frequency_hz(d) / own.nonrotating_frequency_hz(d) - 1.0 for d in ("in", "out")}
+    shapes = mode_shapes("computed", sec.length_m, sections=sec)
+    own = blade_modal_properties(sec, *shapes, 0.0, 0.0)
+    f = {d: (deck.nonrotating_frequency_hz(d), own.nonrotating_frequency_hz(d)) for d in ("in", "out")}
+    gap = {d: f[d][0] / f[d][1] - 1.0 for d in f}
     return {"name": "turbine.deck_mode_shapes", "value": gap["in"], "unit": "",
             "text": f"the ElastoDyn deck's mode-shape polynomials on the blade both models carry ({sec.source} "
-                    f"sections): in-plane Rayleigh frequency "
-                    f"{deck.nonrotating_frequency_hz('in'):.4f} Hz ({100 * gap['in']:+.1f} % against the sections' first "
-                    f"in-plane mode, {own.nonrotating_frequency_hz('in'):.4f} Hz), out-of-plane "
-                    f"{deck.nonrotating_frequency_hz('out'):.4f} Hz ({100 * gap['out']:+.1f} %); the reduced model uses "
-                    f"{turbine.mode_shape_source} shapes (--mode-shapes)"}
+                    f"sections), one-direction Rayleigh frequencies: in-plane {f['in'][0]:.4f} Hz, "
+                    f"{100 * gap['in']:+.1f} % above the {f['in'][1]:.4f} Hz of the sections' own first in-plane shape "
+                    f"({shapes[0].name}); out-of-plane {f['out'][0]:.4f} Hz, {100 * gap['out']:+.1f} % above "
+                    f"{f['out'][1]:.4f} Hz ({shapes[1].name}); the reduced model uses {turbine.mode_shape_source} "
+                    f"shapes (--mode-shapes)"}
 
 
 def _rel(name, value, ref, tol_key, unit="", note=""):
@@ -830,7 +832,6 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     passed = all(c.passed or c.indicative for c in checks)
     return dict(checks=checks, findings=findings, calibrations=calibrations, detuning=detuning, frequencies=freqs, campbell=campbell, metrics=metrics,
                 damping=damping, formulation=formulation, multibody_sections=freqs["multibody"]["parked"].get("sections"),
-                reduced_blade={"sections": turbine.sections.source,
-                               "mode_shapes": [turbine.blade.phi_in.name, turbine.blade.phi_out.name]},
+                reduced_blade=turbine.blade_description(),
                 runs=runs, loads=loads, passed=passed, wall_s=time.perf_counter() - t_start,
                 plan=asdict(plan), n_elements=mbo.n_elements, workers=max(workers, 1))

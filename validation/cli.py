@@ -32,17 +32,17 @@ class _Parser(argparse.ArgumentParser):
 
 def _common(p: argparse.ArgumentParser, *, duration=False, seed=False):
     p.add_argument("--turbine", default=None, metavar="PATH|NAME",
-                   help="OpenFAST ElastoDyn main file or a folder holding one, or a packaged turbine: nrel5mw "
-                        "(default), iea15mw")
+                   help="an OpenFAST .fst (the ElastoDyn, AeroDyn and BeamDyn files it names), an ElastoDyn main "
+                        "file, a folder holding one of either, or a packaged turbine: nrel5mw (default), iea15mw")
     p.add_argument("--mode-shapes", default="auto", choices=("auto",) + MODE_SHAPE_SOURCES,
                    help="reduced model's blade mode shapes: the paper's Eq. 49 (fitted to the NREL 5 MW), the deck's "
                         "polynomials, or computed from the deck's sections (FE); auto (default): the paper's for the "
                         "NREL 5 MW, computed for another turbine")
     p.add_argument("--rpm", type=float, default=None,
                    help="rotor speed [rpm] (default: the turbine's rated speed; NREL 5 MW 12.1, the paper's)")
-    p.add_argument("--beamdyn", default=None, metavar="FILE",
-                   help="BeamDyn main file for the multibody blade's sections (default: one beside the ElastoDyn "
-                        "main file, if any)")
+    p.add_argument("--beamdyn", default=None, metavar="FILE|none",
+                   help="BeamDyn main file: the blade of both models (sections, damping); default: the one an .fst "
+                        "names, else one beside the ElastoDyn main file, if any; none: the ElastoDyn blade")
     p.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     if duration:
         p.add_argument("--duration", type=float, default=600.0, help="simulated time [s]")
@@ -54,9 +54,17 @@ def _common(p: argparse.ArgumentParser, *, duration=False, seed=False):
 def _turbine(args):
     from turbine import load_turbine
     bd = getattr(args, "beamdyn", None)
-    if bd is not None and not Path(bd).is_file():
-        raise ModelInputError(f"--beamdyn {bd}: no such file")
-    return load_turbine(args.turbine, mode_shape_source=args.mode_shapes, beamdyn=bd)
+    if bd is not None and bd.lower() == "none":
+        bd = ""
+    elif bd is not None and not Path(bd).is_file():
+        raise ModelInputError(f"--beamdyn {bd}: no such file (a BeamDyn main file, or none)")
+    tb = load_turbine(args.turbine, mode_shape_source=args.mode_shapes, beamdyn=bd)
+    sections = getattr(args, "sections", "auto")
+    if tb.beamdyn is not None and sections not in ("auto", "beamdyn"):
+        raise ModelInputError(f"--sections {sections}: this turbine has a BeamDyn blade ({tb.beamdyn.path.name}), "
+                              f"which the reduced model carries; the two models would have different blades "
+                              f"(--beamdyn none for the ElastoDyn blade in both)")
+    return tb
 
 
 def _mb_options(args, progress: bool = False):
@@ -78,11 +86,6 @@ def _rpm(args) -> float:
 
 
 # --- frequencies ----------------------------------------------------------------------------
-def _reduced_blade(tb) -> dict:
-    """Which blade the reduced model carries: the sections' deck and the mode shapes."""
-    return {"sections": tb.sections.source, "mode_shapes": [tb.blade.phi_in.name, tb.blade.phi_out.name]}
-
-
 def _cmd_frequencies(args) -> tuple[int, dict]:
     from reduced_model import natural_frequencies, system_for
     from turbine.case import Case
@@ -117,7 +120,7 @@ def _cmd_frequencies(args) -> tuple[int, dict]:
                                     "tower_side_side_hz", "tower_fore_aft_hz")}
         entry["rpm"] = rpm
         if name == "reduced":
-            entry["blade"] = _reduced_blade(tb)
+            entry["blade"] = tb.blade_description()
         entry["parked"] = res["parked"]
         entry["rotating"] = res["rotating"]
         entry["change_with_speed_percent"] = {
@@ -209,10 +212,10 @@ def _cmd_bem(args) -> tuple[int, dict]:
     geo = dict(precone_deg=-tb.deck.precone_deg, tilt_deg=-tb.deck.shaft_tilt_deg) if args.deck_geometry else {}
     check_range("--shear", args.shear, 0.0, 1.0)
     sectors = args.sectors if args.sectors is not None else (8 if args.shear else 1)
-    check_range("--sectors", sectors, 2 if args.shear else 1, 360, hint="--shear needs at least 2")
+    check_range("--sectors", sectors, 2 if args.shear else 1, 360, hint="--shear needs at least 2" if args.shear else "")
     inflow = {"shear_exponent": args.shear, "n_sector": int(sectors)}
     if args.shear:
-        inflow["hub_height_m"] = tb.operating.hub_height_m if tb.operating else tb.deck.tower_height_m + tb.deck.twr2shft_m
+        inflow["hub_height_m"] = tb.operating.hub_height_m
     r = steady_rotor(aero_for(tb), args.wind, rpm, args.pitch, correction=args.correction, **geo, **inflow)
     return EXIT_OK, {"wind_m_s": args.wind, "pitch_deg": args.pitch, "rpm": rpm,
                      "correction": args.correction, "geometry": geo or "vertical rotor (paper)", **inflow, **r}
