@@ -448,7 +448,13 @@ def test_cli_runs_and_validates_on_the_iea15mw(capsys, tmp_path):
     v = json.loads(capsys.readouterr().out)
     assert code in (0, 1) and (tmp_path / "v" / "report.md").is_file()
     assert not any(c["name"].startswith("frequency.reduced.parked.blade") for c in v["checks"])   # no paper Table 1
-    assert any(f["name"] == "turbine.not_the_papers" for f in v["findings"])
+    names = {f["name"] for f in v["findings"]}
+    assert {"turbine.not_the_papers", "turbine.deck_mode_shapes"} <= names
+    # the IEA's quick verdict is pinned by name (validation/known_failures.py): a change of any
+    # verdict fails here and has to be looked at
+    from validation.known_failures import KNOWN_FAILURES
+    failing = {c["name"] for c in v["checks"] if not (c["passed"] or c["indicative"])}
+    assert failing == set(KNOWN_FAILURES["iea15mw-quick"])
 
 
 def test_bad_beamdyn_deck_names_the_field(tmp_path, capsys):

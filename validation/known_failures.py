@@ -24,6 +24,11 @@ _EDGE_DAMPING = ("two-way, about its steady loaded state the beam's collective e
                  "through the deflected geometry, which the reduced model, linearized about the undeformed blade, does not "
                  "have (finding damping.two_way)")
 
+_EDGE_DAMPING_IEA = ("IEA 15 MW, as on the NREL 5 MW: two-way, about its steady loaded state the beam's collective "
+                     "edgewise mode gets 12 % less damping (1.68 %) than the linearization predicts (1.90 %); about the "
+                     "undeformed blade 1.97 % (+3.5 %, passes): the steady flap deflection couples the edgewise mode to "
+                     "flap through the deflected geometry (finding damping.two_way)")
+
 _FFRF_FLAP = ("the floating-frame blade's parked flap frequency is 0.12 % below the geometrically exact beam's at 24 "
               "elements: the beam's own discretisation (24 against 48 elements moves it 0.3 %); at 48 elements the two "
               "are 0.6766 / 0.6768 Hz (docs/ffrf.md)")
@@ -92,5 +97,10 @@ KNOWN_FAILURES = {
             "differ from the beam's",
         "damping.two_way.multibody.edge": _EDGE_DAMPING,
         "frequency.ffrf_vs_ge.parked.blade_out_of_plane": _FFRF_FLAP,
+    },
+    # the IEA 15 MW (`--turbine iea15mw`), quick plan, on the fast tier's 20 s records
+    # (tests/test_any_turbine.py) and on 60 s (2026-12-17): the same single failure
+    "iea15mw-quick": {
+        "damping.two_way.multibody.edge": _EDGE_DAMPING_IEA,
     },
 }
