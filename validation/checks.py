@@ -253,13 +253,14 @@ def detuning_table(turbine, plan, loads) -> dict:
     return {"own_rad_s": own, "rows": rows, "paper_rad_s": w_paper, "paper": row("paper", w_paper, w_paper / own)}
 
 
-def _frequency_gap_finding(freqs: dict, rpm: float, zeta: float = NREL_BLADE_DAMPING_RATIO) -> dict:
+def _frequency_gap_finding(freqs: dict, rpm: float, zeta: float = NREL_BLADE_DAMPING_RATIO,
+                           shape: str = "paper Eq. 49") -> dict:
     """What the rotating in-plane frequency gap means, written from its sign and size (zeta: the
-    blade's structural damping ratio, the deck's)."""
+    blade's structural damping ratio, the deck's; shape: the reduced model's in-plane shape)."""
     fr, fm = freqs["reduced"]["rotating"]["blade_in_plane_hz"], freqs["multibody"]["rotating"]["blade_in_plane_hz"]
     bw = 2 * zeta * fm
     gap = fr - fm
-    side = ("higher: its one assumed mode shape per direction (paper Eq. 49 or the deck's) constrains the beam, "
+    side = (f"higher: its one assumed mode shape per direction ({shape}) constrains the beam, "
             "a Rayleigh-Ritz stiffening"
             if gap > 0 else "lower than the beam's")
     if abs(gap) > bw:
@@ -822,7 +823,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         findings.append(f_finding)
 
     # ---- explanation of a frequency gap --------------------------------------------------------
-    findings.append(_frequency_gap_finding(freqs, plan.rpm, turbine.deck.blades[0].edge_damping_ratio))
+    findings.append(_frequency_gap_finding(freqs, plan.rpm, turbine.blade.damping_ratio_in, turbine.blade.phi_in.name))
     if plan.duration_s < FULL_RECORD_S:
         for c in checks:
             if c.name.startswith(STATISTICAL_PREFIXES):
