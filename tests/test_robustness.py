@@ -280,3 +280,25 @@ def test_bad_aero_damping_matrix_is_refused(nrel):
     from reduced_model.stability import floquet_stability
     with pytest.raises(ModelInputError, match="aero_damping"):
         floquet_stability(Case(nrel, make_devices("none", nrel)), aero_damping=np.ones(3))
+
+
+def test_sigterm_outside_a_multibody_run_says_so(monkeypatch, capsys):
+    """A SIGTERM while the loads or the design are computed (not in a multibody step): exit 143
+    with the message, not a silent exit (on a slow machine the subprocess test above can signal
+    before the solver starts)."""
+    import os
+    import turbine.errors as errors
+    import validation.cli as cli
+
+    def slow_loads(args):
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(5.0)
+        raise AssertionError("the signal did not stop the command")
+    monkeypatch.setattr(cli, "_cmd_loads", slow_loads)
+    previous = signal.getsignal(signal.SIGTERM)
+    try:
+        assert cli.main(["loads", "--duration", "10"]) == 128 + signal.SIGTERM
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+        errors._INTERRUPT["signal"] = None
+    assert "interrupted by signal 15" in capsys.readouterr().err

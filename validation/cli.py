@@ -17,7 +17,7 @@ import numpy as np
 from turbine.constants import (MAX_ROTOR_SPEED_RPM, NREL_TOWER_FA_HZ, NREL_TOWER_SS_HZ,
                                PAPER_BLADE_IN_PLANE_HZ, PAPER_BLADE_OUT_OF_PLANE_HZ,
                                PAPER_ROTOR_SPEED_RPM)
-from turbine.errors import Interrupted, ModelInputError, SolverError, check_range
+from turbine.errors import Interrupted, ModelInputError, SolverError, check_range, interrupt_signal
 from turbine.modeshapes import MODE_SHAPE_SOURCES
 
 __all__ = ["main"]
@@ -819,6 +819,14 @@ def main(argv=None) -> int:
     except Interrupted as e:
         print(f"ccatmd: {e}", file=sys.stderr)
         return 128 + e.signum
+    except BaseException:
+        # _terminate's exit from outside a multibody step (loads, design, assembly), also when it
+        # surfaces through native code as another exception (numba: SystemError): say so too
+        sig = interrupt_signal()
+        if sig is None:
+            raise
+        print(f"ccatmd: interrupted by signal {sig} (outside a multibody run); nothing written", file=sys.stderr)
+        return 128 + sig
     if getattr(args, "json", False):
         sys.stdout.write(json.dumps(_jsonable(out), allow_nan=False) + "\n")
     else:
