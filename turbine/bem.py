@@ -158,8 +158,9 @@ def steady_rotor(aero: RotorAero, wind_m_s: float, rpm: float, pitch_deg: float,
     azimuths (azimuth 0 = blade up, measured in the direction of rotation), each element at its
     own height and with the in-plane and out-of-plane wind components the tilted shaft gives it
     at that azimuth; n_sector = 1 (default) is the azimuth average of those components (zero)
-    with the hub-height wind, the rotor of the paper (precone_deg > 0 cones the blades upwind, tilt_deg > 0 lifts the rotor's
-    upwind side). Cp and Ct refer to the area the coned tips sweep, pi (R cos precone)^2.
+    with the hub-height wind, the rotor of the paper. precone_deg > 0 cones the blades upwind,
+    tilt_deg > 0 lifts the rotor's upwind side. Cp and Ct refer to the area the coned tips sweep,
+    pi (R cos precone)^2.
     """
     if int(n_sector) != n_sector:
         raise ModelInputError(f"n_sector = {n_sector!r} is not a whole number of azimuths")

@@ -30,21 +30,16 @@ class FastMain:
 
 
 def _optional(d: _Deck, label: str, required: bool) -> Path | None:
-    if not d.has(label):
-        if required:
-            raise DeckError(d.path, label, "missing")
+    """The file a label names; a required one through the deck reader's own _resolve (which
+    names the field when it is missing or absent), an optional one None when unused or absent."""
+    if required:
+        if d.has(label) and d.string(label).lower() in _UNUSED:
+            raise DeckError(d.path, label, f"is '{d.string(label)}', but the deck needs it")
+        return _resolve(d, label)
+    if not d.has(label) or d.string(label).lower() in _UNUSED:
         return None
-    name = d.string(label)
-    if name.lower() in _UNUSED:
-        if required:
-            raise DeckError(d.path, label, f"is '{name}', but the deck needs it")
-        return None
-    p = (d.path.parent / name).resolve()
-    if not p.is_file():
-        if required:
-            raise DeckError(d.path, label, f"names '{name}', which does not exist (looked at {p})")
-        return None
-    return p
+    p = (d.path.parent / d.string(label)).resolve()
+    return p if p.is_file() else None
 
 
 def read_fst(path) -> FastMain:
