@@ -9,8 +9,11 @@ Each configuration runs in its own fresh process, one after the other:
   numerical Jacobian, a 0.01 s step, Newton 1e-4 / 0.1): the fidelity reference (same physics);
 - new: this code's defaults (fast build, declared zero Jacobian, 0.02 s step, Newton 3e-4 / 0.3);
 - new_checked: the defaults in the checked build, for Exudyn's timers (the fast build has none);
-- new_ffrf: the defaults with the floating-frame blade (--blade ffrf), fast build.
+- new_ffrf: the defaults with the floating-frame blade (--blade ffrf), fast build;
+- second_round (--second-round): the defaults of 2026-12-16 evening (the elements' dashpots as
+  numerically differentiated connectors), fast build: what the damping matrix gives.
 Run:  python benchmarks/bench_multibody.py [--duration S] [--json FILE] [--skip-commit] [--device ccatmd|tmd|none]
+      [--skip-checked] [--skip-ffrf] [--second-round]
 """
 from __future__ import annotations
 
@@ -50,7 +53,10 @@ print(json.dumps(dict(wall_s=wall, steps=s["steps"], newton_iterations=s["newton
                       solver_step_s=r.meta.get("solver_step_s", case.dt_s), step_fallback=r.meta.get("step_fallback"))))
 """
 
-TODAY_SETTINGS = dict(load_jacobian="numerical", step_multiple=1, newton_rel_tol=1e-4, newton_abs_tol=1e-1)
+TODAY_SETTINGS = dict(load_jacobian="numerical", step_multiple=1, newton_rel_tol=1e-4, newton_abs_tol=1e-1,
+                      element_damping="connector")
+# the defaults of the second round (2026-12-16), before the element damping matrix
+SECOND_ROUND = dict(element_damping="connector")
 
 
 def _run(pythonpath: Path, cfg: dict, fast: bool) -> dict:
@@ -71,6 +77,8 @@ def main():
     ap.add_argument("--baseline-commit", default=BASELINE_COMMIT)
     ap.add_argument("--device", default="ccatmd", choices=("ccatmd", "tmd", "none"))
     ap.add_argument("--skip-checked", action="store_true", help="do not run the checked build (timers)")
+    ap.add_argument("--skip-ffrf", action="store_true", help="do not run the floating-frame blade")
+    ap.add_argument("--second-round", action="store_true", help="also run the defaults of 2026-12-16 evening")
     a = ap.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="ccatmd-bench-"))
     runs = {}
@@ -80,6 +88,10 @@ def main():
             ("new_ffrf", ROOT, dict(options={"blade": "ffrf"}), True)]
     if a.skip_checked:
         plan = [p for p in plan if p[0] != "new_checked"]
+    if a.skip_ffrf:
+        plan = [p for p in plan if p[0] != "new_ffrf"]
+    if a.second_round:
+        plan.insert(2, ("second_round", ROOT, dict(options=SECOND_ROUND), True))
     wt = None
     if not a.skip_commit:
         wt = tmp / "baseline"
@@ -102,7 +114,7 @@ def main():
         return {k: dict(correlation=float(np.corrcoef(ref[k], x[k])[0, 1]), std_ratio=float(np.std(x[k]) / np.std(ref[k])))
                 for k in keys}
     fid = fidelity(new)
-    fid_ffrf = fidelity(np.load(tmp / "new_ffrf.npz"))
+    fid_ffrf = fidelity(np.load(tmp / "new_ffrf.npz")) if "new_ffrf" in runs else None
     base = runs.get("today_commit", runs["today_settings"])["wall_s"]
     out = dict(machine=f"{platform.node()} {platform.processor() or platform.machine()} ({os.cpu_count()} cores)",
                date=time.strftime("%Y-%m-%d %H:%M"), duration_s=a.duration, runs=runs,
@@ -111,8 +123,11 @@ def main():
                real_time_factor_new=a.duration / runs["new"]["wall_s"], real_time_factor_today=a.duration / base,
                fidelity_new_vs_today_settings=fid, device=a.device,
                speedup_ffrf_vs_today_commit=(runs["today_commit"]["wall_s"] / runs["new_ffrf"]["wall_s"])
-               if "today_commit" in runs else None,
-               speedup_ffrf_vs_new=runs["new"]["wall_s"] / runs["new_ffrf"]["wall_s"],
+               if "today_commit" in runs and "new_ffrf" in runs else None,
+               speedup_ffrf_vs_new=runs["new"]["wall_s"] / runs["new_ffrf"]["wall_s"] if "new_ffrf" in runs else None,
+               speedup_vs_second_round=runs["second_round"]["wall_s"] / runs["new"]["wall_s"] if "second_round" in runs else None,
+               fidelity_new_vs_second_round={k: dict(correlation=float(np.corrcoef(np.load(tmp / "second_round.npz")[k], new[k])[0, 1]))
+                                             for k in keys} if "second_round" in runs else None,
                fidelity_ffrf_vs_today_settings=fid_ffrf)
     print(json.dumps(out, indent=1))
     if a.json:

@@ -39,6 +39,13 @@ CABLE_KINDS = ("steel", "constant_tension")
 BLADE_FORMULATIONS = ("ge", "ffrf")
 """'ge': geometrically exact beams (the reference); 'ffrf': floating-frame reduced-order blades
 (multibody_model/ffrf.py)."""
+ELEMENT_DAMPING = ("matrix", "connector")
+"""How the geometrically exact blade carries its structural damping: 'matrix', one constant
+sparse damping matrix on the nodes' angular velocities (Jacobian declared); 'connector', a
+rotational dashpot (ObjectConnectorRigidBodySpringDamper) across each element, which Exudyn
+differentiates numerically. Both give M = (beta EI / le) x the elements' relative angular
+velocity; 'matrix' takes the nodes' relative orientation at the reference, so it differs by the
+elastic relative rotation of an element (second order)."""
 
 
 @dataclass(frozen=True)
@@ -65,6 +72,8 @@ class MultibodyOptions:
                                           # between); 2: in-plane tip correlation 0.99992, std -0.25 % vs 1 (benchmarks)
     load_jacobian: str = "zero"           # 'zero' (declared) or 'numerical' (Exudyn's default, before issue 13)
     damping_scale: float = 1.0
+    element_damping: str = "matrix"       # the beams' structural damping (ELEMENT_DAMPING): 'matrix' or
+                                          # 'connector' (a numerically differentiated dashpot per element, before issue 13's third round)
     sections: str = "auto"                # blade sections: auto | beamdyn | report | elastodyn (sections.py)
     blade: str = "ge"                     # blade formulation (BLADE_FORMULATIONS)
     ffrf_modes: int = FFRF_EIGEN_MODES    # eigenmodes per floating-frame blade (plus six static modes)
@@ -80,6 +89,8 @@ class MultibodyOptions:
                                   "converge at the start, benchmarks/README.md)")
         if self.load_jacobian not in ("zero", "numerical"):
             raise ModelInputError(f"load_jacobian = {self.load_jacobian!r} is not one of zero, numerical")
+        if self.element_damping not in ELEMENT_DAMPING:
+            raise ModelInputError(f"element_damping = {self.element_damping!r} is not one of {', '.join(ELEMENT_DAMPING)}")
         if self.blade not in BLADE_FORMULATIONS:
             raise ModelInputError(f"blade = {self.blade!r} is not one of {', '.join(BLADE_FORMULATIONS)}")
         if not 2 <= self.ffrf_modes <= 40:
@@ -122,6 +133,7 @@ class Assembly:
     damper_coord: np.ndarray | None = None    # (3, 3) ODE2 indices of damper displacements
     damper_ref: np.ndarray | None = None      # (3, 3)
     damper_springs: list = field(default_factory=list)   # RigidBodySpringDamper object numbers
+    element_damping_object: int = -1         # the blades' structural damping (ELEMENT_DAMPING 'matrix')
     nacelle_damper_coord: int = -1            # ODE2 index of the nacelle damper's Y
     nacelle_damper_spring: int = -1
     cables: list = field(default_factory=list)
@@ -479,6 +491,7 @@ def _geometrically_exact_blades(asm: Assembly, options: MultibodyOptions, hub: i
     k_x0 = asm.damper_node_index
     c_pre = asm.preroll_damping
     x0_markers, x0_frames, tip_markers = [], [], []
+    elements = []     # (index of the element's first node among all blade nodes, its 6 x 6 damping matrix)
     for i in range(3):
         psi = asm.psi_start + 2 * math.pi * i / 3
         e_i, e_j = _unit_vectors(psi)
@@ -509,12 +522,15 @@ def _geometrically_exact_blades(asm: Assembly, options: MultibodyOptions, hub: i
             le = float(xn[k + 1] - xn[k])
             d_rot = options.damping_scale * np.array([sec.damping_torsion_s * sec.gj[k], sec.damping_flap_s * sec.ei_flap[k],
                                                       sec.damping_edge_s * sec.ei_edge[k]]) / le
-            D = np.zeros((6, 6))
-            D[3:, 3:] = np.diag(d_rot)
-            mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
-                markerNumbers=[mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nodes[k])),
-                               mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nodes[k + 1]))],
-                damping=D.tolist(), rotationMarker1=(rots[k + 1].T @ rots[k]).tolist()))
+            if options.element_damping == "matrix":
+                elements.append((i * nn + k, element_rotational_damping(d_rot, rots[k], rots[k + 1])))
+            else:
+                D = np.zeros((6, 6))
+                D[3:, 3:] = np.diag(d_rot)
+                mbs.AddObject(ei.ObjectConnectorRigidBodySpringDamper(
+                    markerNumbers=[mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nodes[k])),
+                                   mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nodes[k + 1]))],
+                    damping=D.tolist(), rotationMarker1=(rots[k + 1].T @ rots[k]).tolist()))
         # clamp at the hub radius
         mroot = mbs.AddMarker(ei.MarkerBodyRigid(bodyNumber=hub, localPosition=list(r_hub * e_i)))
         mbs.AddObject(ei.ObjectJointGeneric(markerNumbers=[mroot, mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nodes[0]))],
@@ -530,7 +546,38 @@ def _geometrically_exact_blades(asm: Assembly, options: MultibodyOptions, hub: i
             x0_markers.append(mbs.AddMarker(ei.MarkerNodeRigid(nodeNumber=nodes[k_x0])))
             x0_frames.append(rots[k_x0])
         tip_markers.append(mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=nodes[-1])))
+    if elements:
+        all_nodes = [n for nodes in asm.blade_nodes for n in nodes]
+        D = blade_damping_matrix(elements, len(all_nodes))
+        zero = exu.MatrixContainer()
+        zero.Initialize(D.shape[0], D.shape[0], False)
+        asm._damping_zero_jacobian = zero
+        # the Jacobian is then factor_t x D, added by Exudyn; without the user function it would
+        # differentiate the object numerically
+        asm.element_damping_object = mbs.AddObject(ei.ObjectGenericODE2(
+            nodeNumbers=all_nodes, dampingMatrix=matrix_container(D),
+            jacobianUserFunction=lambda mbs_, t, i, q, q_t, f2, f2t: zero))
     return x0_markers, x0_frames, tip_markers
+
+
+def element_rotational_damping(d_rot: np.ndarray, R0: np.ndarray, R1: np.ndarray) -> np.ndarray:
+    """6 x 6 damping matrix [N m s] of one element on its nodes' local angular velocities
+    (w0, w1) [rad/s]: the dashpot M = diag(d_rot) dw in node 0's frame, dw = T w1 - w0 the
+    relative angular velocity with T = R0^T R1 the nodes' reference relative rotation. From the
+    dissipation function F = dw^T D dw / 2, so C = B^T D B with B = [-I, T]: symmetric, positive
+    semi-definite, zero for any rigid rotation of the reference configuration."""
+    B = np.hstack([-np.eye(3), R0.T @ R1])
+    return B.T @ np.diag(d_rot) @ B
+
+
+def blade_damping_matrix(elements, n_nodes: int) -> np.ndarray:
+    """(6 n_nodes)^2 damping matrix over consecutive rigid-body nodes (6 coordinates each, the
+    angular velocity last) from the elements' matrices of element_rotational_damping."""
+    D = np.zeros((6 * n_nodes, 6 * n_nodes))
+    for j, c in elements:
+        idx = np.concatenate([6 * j + 3 + np.arange(3), 6 * (j + 1) + 3 + np.arange(3)])
+        D[np.ix_(idx, idx)] += c
+    return D
 
 
 def _floating_frame_blades(asm: Assembly, options: MultibodyOptions, devices: DeviceSet, r_hub: float,
