@@ -13,7 +13,7 @@ Each configuration runs in its own fresh process, one after the other:
 - second_round (--second-round): the defaults of 2026-12-16 evening (the elements' dashpots as
   numerically differentiated connectors), fast build: what the damping matrix gives.
 Run:  python benchmarks/bench_multibody.py [--duration S] [--json FILE] [--skip-commit] [--device ccatmd|tmd|none]
-      [--skip-checked] [--skip-ffrf] [--second-round]
+      [--skip-checked] [--skip-ffrf] [--skip-settings] [--second-round]
 """
 from __future__ import annotations
 
@@ -78,6 +78,8 @@ def main():
     ap.add_argument("--device", default="ccatmd", choices=("ccatmd", "tmd", "none"))
     ap.add_argument("--skip-checked", action="store_true", help="do not run the checked build (timers)")
     ap.add_argument("--skip-ffrf", action="store_true", help="do not run the floating-frame blade")
+    ap.add_argument("--skip-settings", action="store_true",
+                    help="do not run today's settings (the fidelity reference: deterministic, one run has it)")
     ap.add_argument("--second-round", action="store_true", help="also run the defaults of 2026-12-16 evening")
     a = ap.parse_args()
     tmp = Path(tempfile.mkdtemp(prefix="ccatmd-bench-"))
@@ -90,6 +92,8 @@ def main():
         plan = [p for p in plan if p[0] != "new_checked"]
     if a.skip_ffrf:
         plan = [p for p in plan if p[0] != "new_ffrf"]
+    if a.skip_settings:
+        plan = [p for p in plan if p[0] != "today_settings"]
     if a.second_round:
         plan.insert(2, ("second_round", ROOT, dict(options=SECOND_ROUND), True))
     wt = None
@@ -106,28 +110,31 @@ def main():
     finally:
         if wt is not None:
             subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(wt)], capture_output=True)
-    ref = np.load(tmp / "today_settings.npz")
     new = np.load(tmp / "new.npz")
-    keys = [k for k in ("q1_in", "q1_out", "d1", "tension") if np.std(ref[k]) > 0]
+    keys = [k for k in ("q1_in", "q1_out", "d1", "tension") if np.std(new[k]) > 0]
 
-    def fidelity(x):
+    def fidelity(x, ref_name="today_settings"):
+        if ref_name not in runs:
+            return None
+        ref = np.load(tmp / f"{ref_name}.npz")
         return {k: dict(correlation=float(np.corrcoef(ref[k], x[k])[0, 1]), std_ratio=float(np.std(x[k]) / np.std(ref[k])))
                 for k in keys}
     fid = fidelity(new)
     fid_ffrf = fidelity(np.load(tmp / "new_ffrf.npz")) if "new_ffrf" in runs else None
-    base = runs.get("today_commit", runs["today_settings"])["wall_s"]
+    base = runs.get("today_commit", runs.get("today_settings", {})).get("wall_s")
     out = dict(machine=f"{platform.node()} {platform.processor() or platform.machine()} ({os.cpu_count()} cores)",
                date=time.strftime("%Y-%m-%d %H:%M"), duration_s=a.duration, runs=runs,
                speedup_vs_today_commit=(runs["today_commit"]["wall_s"] / runs["new"]["wall_s"]) if "today_commit" in runs else None,
-               speedup_vs_today_settings=runs["today_settings"]["wall_s"] / runs["new"]["wall_s"],
-               real_time_factor_new=a.duration / runs["new"]["wall_s"], real_time_factor_today=a.duration / base,
+               speedup_vs_today_settings=runs["today_settings"]["wall_s"] / runs["new"]["wall_s"]
+               if "today_settings" in runs else None,
+               real_time_factor_new=a.duration / runs["new"]["wall_s"],
+               real_time_factor_today=a.duration / base if base else None,
                fidelity_new_vs_today_settings=fid, device=a.device,
                speedup_ffrf_vs_today_commit=(runs["today_commit"]["wall_s"] / runs["new_ffrf"]["wall_s"])
                if "today_commit" in runs and "new_ffrf" in runs else None,
                speedup_ffrf_vs_new=runs["new"]["wall_s"] / runs["new_ffrf"]["wall_s"] if "new_ffrf" in runs else None,
                speedup_vs_second_round=runs["second_round"]["wall_s"] / runs["new"]["wall_s"] if "second_round" in runs else None,
-               fidelity_new_vs_second_round={k: dict(correlation=float(np.corrcoef(np.load(tmp / "second_round.npz")[k], new[k])[0, 1]))
-                                             for k in keys} if "second_round" in runs else None,
+               fidelity_new_vs_second_round=fidelity(new, "second_round"),
                fidelity_ffrf_vs_today_settings=fid_ffrf)
     print(json.dumps(out, indent=1))
     if a.json:

@@ -23,7 +23,7 @@ deck's section frame (x_l suction side, y_l trailing edge, z_l span, right-hande
 ours by the reflection x = z_l, y = -y_l, z = -x_l: strains transform with R, curvatures
 (pseudovectors) with det(R) R = -R. For uncoupled sections this is a permutation.
 
-Damping: stiffness proportional, per direction, applied by element dashpots (assembly.py; the
+Damping: stiffness proportional, per direction, applied as element dashpots (assembly.py; the
 Exudyn beam ignores its damping matrix): from the deck's mu (BeamDyn), or 2 zeta / omega with
 omega the lone blade's first flap / edge frequency and zeta from ElastoDyn (BldFlDmp/BldEdDmp).
 """

@@ -182,6 +182,49 @@ def test_structural_damping_matches_the_deck_in_the_first_modes(nrel):
     assert z_edge == pytest.approx(0.00477465, rel=0.05)
 
 
+def test_element_damping_matrix_is_a_dashpot_on_the_relative_angular_velocity(rng):
+    # invariants of C = B^T D B: symmetric, positive semi-definite, no force for any rigid rotation
+    # of the two nodes (their local angular velocities w = R^T Omega), and dissipation dw^T D dw for
+    # a relative one
+    from exudyn.rigidBodyUtilities import RotationVector2RotationMatrix
+    from multibody_model.assembly import blade_damping_matrix, element_rotational_damping
+    R0 = RotationVector2RotationMatrix(rng.normal(size=3))
+    R1 = R0 @ RotationVector2RotationMatrix([0.05, 0.0, 0.0])        # 0.05 rad of twist between the nodes
+    d = np.array([3.0e4, 2.0e5, 7.0e5])
+    C = element_rotational_damping(d, R0, R1)
+    np.testing.assert_allclose(C, C.T, atol=0)
+    assert np.linalg.eigvalsh(C).min() > -1e-9 * d.max()
+    for _ in range(5):
+        omega = rng.normal(size=3)
+        np.testing.assert_allclose(C @ np.concatenate([R0.T @ omega, R1.T @ omega]), 0.0, atol=1e-9 * d.max())
+    dw = rng.normal(size=3)                                          # in node 0's frame
+    v = np.concatenate([np.zeros(3), R1.T @ R0 @ dw])
+    assert v @ C @ v == pytest.approx(dw @ np.diag(d) @ dw, rel=1e-12)
+    # assembled over a chain: the element blocks on the angular-velocity coordinates only
+    D = blade_damping_matrix([(0, C), (1, C)], 3)
+    assert D.shape == (18, 18)
+    assert np.all(D[:3] == 0) and np.all(D[:, 6:9] == 0)
+    np.testing.assert_allclose(D[9:12, 9:12], C[3:, 3:] + C[:3, :3])
+
+
+def test_damping_matrix_damps_the_rotating_blade_as_exudyns_own_connectors(nrel):
+    # the constant matrix against Exudyn's RigidBodySpringDamper across each element (the exact
+    # relative rotation): free decay of the rotor at 12.1 rpm, collective-free flap and edge modes
+    out = {}
+    for kind in ("connector", "matrix"):
+        case = Case(nrel, make_devices("none", nrel), rpm=12.1, duration_s=20.0, gravity=False)
+        res = simulate(case, MultibodyOptions(spin_up_s=2.0, settle_s=4.0, element_damping=kind),
+                       q_pulse=dict(blade_in=2e4, blade_out=2e4, duration_s=0.1, pattern=(1.0, 0.4, -0.7)))
+        sl = res.t > 0.3
+        qo = np.array([res.dof(f"q{i}_out") for i in (1, 2, 3)])[:, sl]
+        qi = np.array([res.dof(f"q{i}_in") for i in (1, 2, 3)])[:, sl]
+        out[kind] = (fit_damped_frequency(qo[1] - qo[2], case.dt_s, 0.6, 0.85),
+                     fit_damped_frequency(qi[1] - qi[2], case.dt_s, 0.95, 1.25))
+    for (f_c, z_c), (f_m, z_m) in zip(*out.values()):
+        assert f_m == pytest.approx(f_c, rel=1e-4)
+        assert z_m == pytest.approx(z_c, rel=0.01)
+
+
 def test_fast_exudyn_build_gives_the_checked_builds_numbers(tmp_path):
     # the CLI loads exudynCPPfast (no range checks, multibody_model/_exudyn.py); the tests run the
     # checked build: a short CCATMD run must give the same tip histories in both, to round-off
