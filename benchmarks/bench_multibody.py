@@ -95,7 +95,7 @@ def main():
     if a.skip_settings:
         plan = [p for p in plan if p[0] != "today_settings"]
     if a.second_round:
-        plan.insert(2, ("second_round", ROOT, dict(options=SECOND_ROUND), True))
+        plan.insert([p[0] for p in plan].index("new") + 1, ("second_round", ROOT, dict(options=SECOND_ROUND), True))
     wt = None
     if not a.skip_commit:
         wt = tmp / "baseline"

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.linalg import block_diag
+from scipy.sparse import csr_matrix
 
 import exudyn as exu
 import exudyn.itemInterface as ei
@@ -44,8 +45,10 @@ ELEMENT_DAMPING = ("matrix", "connector")
 sparse damping matrix on the nodes' angular velocities (Jacobian declared); 'connector', a
 rotational dashpot (ObjectConnectorRigidBodySpringDamper) across each element, which Exudyn
 differentiates numerically. Both give M = (beta EI / le) x the elements' relative angular
-velocity; 'matrix' takes the nodes' relative orientation at the reference, so it differs by the
-elastic relative rotation of an element (second order)."""
+velocity; 'matrix' takes the nodes' relative orientation at the reference, so where an element
+is bent by eps [rad] the rotor's rigid rotation Omega leaves a torque of about (beta EI / le) eps
+Omega in it: beta Omega (about 0.3 % on the NREL 5 MW at rated speed) of the element's elastic
+moment, which the connector does not have (tests/test_multibody.py bounds it)."""
 
 
 @dataclass(frozen=True)
@@ -73,7 +76,7 @@ class MultibodyOptions:
     load_jacobian: str = "zero"           # 'zero' (declared) or 'numerical' (Exudyn's default, before issue 13)
     damping_scale: float = 1.0
     element_damping: str = "matrix"       # the beams' structural damping (ELEMENT_DAMPING): 'matrix' or
-                                          # 'connector' (a numerically differentiated dashpot per element, before issue 13's third round)
+                                          # 'connector' (a numerically differentiated dashpot per element, before issue 13's fourth round)
     sections: str = "auto"                # blade sections: auto | beamdyn | report | elastodyn (sections.py)
     blade: str = "ge"                     # blade formulation (BLADE_FORMULATIONS)
     ffrf_modes: int = FFRF_EIGEN_MODES    # eigenmodes per floating-frame blade (plus six static modes)
@@ -548,14 +551,16 @@ def _geometrically_exact_blades(asm: Assembly, options: MultibodyOptions, hub: i
         tip_markers.append(mbs.AddMarker(ei.MarkerNodePosition(nodeNumber=nodes[-1])))
     if elements:
         all_nodes = [n for nodes in asm.blade_nodes for n in nodes]
-        D = blade_damping_matrix(elements, len(all_nodes))
+        n_c = 6 * len(all_nodes)
+        D = exu.MatrixContainer()
+        D.SetWithSparseMatrix(blade_damping_matrix(elements, len(all_nodes)), n_c, n_c, useDenseMatrix=False)
         zero = exu.MatrixContainer()
-        zero.Initialize(D.shape[0], D.shape[0], False)
+        zero.Initialize(n_c, n_c, False)
         asm._damping_zero_jacobian = zero
         # the Jacobian is then factor_t x D, added by Exudyn; without the user function it would
         # differentiate the object numerically
         asm.element_damping_object = mbs.AddObject(ei.ObjectGenericODE2(
-            nodeNumbers=all_nodes, dampingMatrix=matrix_container(D),
+            nodeNumbers=all_nodes, dampingMatrix=D,
             jacobianUserFunction=lambda mbs_, t, i, q, q_t, f2, f2t: zero))
     return x0_markers, x0_frames, tip_markers
 
@@ -570,14 +575,20 @@ def element_rotational_damping(d_rot: np.ndarray, R0: np.ndarray, R1: np.ndarray
     return B.T @ np.diag(d_rot) @ B
 
 
-def blade_damping_matrix(elements, n_nodes: int) -> np.ndarray:
-    """(6 n_nodes)^2 damping matrix over consecutive rigid-body nodes (6 coordinates each, the
-    angular velocity last) from the elements' matrices of element_rotational_damping."""
-    D = np.zeros((6 * n_nodes, 6 * n_nodes))
+def blade_damping_matrix(elements, n_nodes: int):
+    """(6 n_nodes)^2 sparse (scipy CSR) damping matrix over consecutive rigid-body nodes (6
+    coordinates each, the angular velocity last) from the elements' matrices of
+    element_rotational_damping."""
+    rows, cols, vals = [], [], []
     for j, c in elements:
         idx = np.concatenate([6 * j + 3 + np.arange(3), 6 * (j + 1) + 3 + np.arange(3)])
-        D[np.ix_(idx, idx)] += c
-    return D
+        rows.append(np.repeat(idx, 6))
+        cols.append(np.tile(idx, 6))
+        vals.append(np.asarray(c, dtype=float).ravel())
+    n = 6 * n_nodes
+    if not rows:
+        return csr_matrix((n, n))
+    return csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
 
 
 def _floating_frame_blades(asm: Assembly, options: MultibodyOptions, devices: DeviceSet, r_hub: float,

@@ -201,10 +201,19 @@ def test_element_damping_matrix_is_a_dashpot_on_the_relative_angular_velocity(rn
     v = np.concatenate([np.zeros(3), R1.T @ R0 @ dw])
     assert v @ C @ v == pytest.approx(dw @ np.diag(d) @ dw, rel=1e-12)
     # assembled over a chain: the element blocks on the angular-velocity coordinates only
-    D = blade_damping_matrix([(0, C), (1, C)], 3)
+    D = blade_damping_matrix([(0, C), (1, C)], 3).toarray()
     assert D.shape == (18, 18)
     assert np.all(D[:3] == 0) and np.all(D[:, 6:9] == 0)
     np.testing.assert_allclose(D[9:12, 9:12], C[3:, 3:] + C[:3, :3])
+    # bent by eps, the element spinning rigidly at Omega: the exact relative angular velocity (the
+    # connector's, T_bent = T exp(eps)) is zero; the constant matrix leaves dw = (T e^-eps T^T - I)
+    # w0, first order: |dw| <= |eps| |Omega| (1 + O(eps)), so a torque of at most d |eps| |Omega|
+    eps = np.array([0.0, 0.01, 0.004])
+    R1_bent = R1 @ RotationVector2RotationMatrix(eps)
+    omega = np.array([1.267, 0.0, 0.0])
+    f = C @ np.concatenate([R0.T @ omega, R1_bent.T @ omega])
+    bound = d.max() * np.linalg.norm(eps) * np.linalg.norm(omega) * 1.01
+    assert np.linalg.norm(f[:3]) <= bound and np.linalg.norm(f[:3]) > 0.1 * bound * d.min() / d.max()
 
 
 def test_damping_matrix_damps_the_rotating_blade_as_exudyns_own_connectors(nrel):
