@@ -59,7 +59,9 @@ def make_case(duration=600.0, dt=0.01, seed=7):
                 controller=StateFeedback(s.embed_gain(d.gain), "LQR, frozen at t = 0"))
 
 
-def baseline_solve_ivp(case):
+def baseline_solve_ivp(case, x0):
+    """RK45 from the state x0 (24,) [q; q'] in ALL_DOFS order: ccatmd's own initial state (the
+    static equilibrium under the loads at t = 0, Case.initial), or the two would differ from t = 0."""
     s = system_for(case)
     G = case.controller.gain
     L = case.loads
@@ -80,7 +82,7 @@ def baseline_solve_ivp(case):
         return np.concatenate([v, np.linalg.solve(M, f - C @ v - K @ q)])
 
     t0 = time.perf_counter()
-    sol = solve_ivp(rhs, (0, case.duration_s), np.zeros(24), t_eval=case.time_s)
+    sol = solve_ivp(rhs, (0, case.duration_s), np.asarray(x0, dtype=float), t_eval=case.time_s)
     return time.perf_counter() - t0, sol
 
 
@@ -113,7 +115,8 @@ def main():
         print(f"600 s CCATMD, BEM turbulent loads (12 m/s, TI 10 %), stroke-aware LQR, {cable} cable: "
               f"median {1e3 * statistics.median(walls_r):.1f} ms; stroke max {st['stroke_max_m']:.2f} m")
     if not args.no_baseline:
-        tb, sol = baseline_solve_ivp(case)
+        assert tuple(r.dof_names) == tuple(ALL_DOFS), r.dof_names
+        tb, sol = baseline_solve_ivp(case, np.concatenate([r.q[:, 0], r.qd[:, 0]]))
         diff = np.max(np.abs(sol.y[0] - r.dof("q1_in"))) / np.max(np.abs(r.dof("q1_in")))
         print(f"baseline scipy solve_ivp (RK45, default tol), same case: {tb:.2f} s, "
               f"{sol.nfev} rhs evaluations; ratio {tb / med:.0f}x; max diff in q1_in {100 * diff:.2f} % of peak")
