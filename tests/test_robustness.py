@@ -269,6 +269,7 @@ def test_sigterm_stops_a_multibody_run_as_interrupted(tmp_path):
 @pytest.mark.parametrize("make,needle", [
     (lambda: __import__("multibody_model").MultibodyOptions(step_multiple=4), "step_multiple"),
     (lambda: __import__("multibody_model").MultibodyOptions(load_jacobian="guess"), "load_jacobian"),
+    (lambda: __import__("multibody_model").MultibodyOptions(element_damping="rayleigh"), "element_damping"),
     (lambda: __import__("validation.runs", fromlist=["RunOptions"]).RunOptions(design_seed=-3).validate(), "design_seed"),
 ])
 def test_bad_new_options_through_the_api(make, needle):
