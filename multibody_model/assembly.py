@@ -24,11 +24,10 @@ from exudyn.rigidBodyUtilities import RotationMatrix2RotationVector
 from turbine.constants import CABLE_YIELD_STRESS_PA, GRAVITY_M_S2, STEEL_YOUNGS_MODULUS_PA
 from turbine.devices import DeviceSet
 from turbine.errors import ModelInputError
-from turbine.frames import chord_axis
 
 from .blade_fe import axial_force_per_omega2, blade_fe, outboard_mass
 from .ffrf import FFRF_EIGEN_MODES, add_floating_blade, blade_modes, matrix_container, rotation_x
-from .sections import SECTION_SOURCES, BladeBeamSections, blade_beam_sections
+from .sections import SECTION_SOURCES, BladeBeamSections, blade_beam_sections, section_frame
 
 __all__ = ["MultibodyOptions", "Assembly", "build_assembly", "DEFAULT_ELEMENTS", "BLADE_FORMULATIONS"]
 
@@ -102,15 +101,6 @@ class MultibodyOptions:
             raise ModelInputError(f"sections = {self.sections!r} is not one of {', '.join(SECTION_SOURCES)}")
         if not 0.0 <= self.spectral_radius <= 1.0:
             raise ModelInputError(f"spectral_radius = {self.spectral_radius:g} is outside 0..1")
-
-
-def section_frame(e_r: np.ndarray, e_in: np.ndarray, twist_rad: float) -> np.ndarray:
-    """Rotation matrix (columns: local x, y, z in X, Y, Z) of a blade node: x radial, y along
-    the chord toward the leading edge, z = x cross y, the twist toward feather of turbine/frames.py.
-    The section's bending stiffness about y is the flapwise one, about z the edgewise one."""
-    ci, co = chord_axis(twist_rad)
-    chord = ci * e_in + co * np.array([1.0, 0.0, 0.0])
-    return np.column_stack([e_r, chord, np.cross(e_r, chord)])
 
 
 def _unit_vectors(psi: float):

@@ -3,7 +3,7 @@
 
 Two-node Timoshenko beam elements (6 DOF per node) on the geometrically exact beams' grid and
 sections (sections.py): each element's principal axes at its mean twist, the same node frames
-(assembly.section_frame), lumped translational node masses as the geometrically exact beams'
+(sections.section_frame), lumped translational node masses as the geometrically exact beams'
 lumped mass, clamped at the root. The rotary inertias are dropped (the geometrically exact beams
 keep theirs; the two formulations' parked frequencies stay within 0.2 %, tests/test_ffrf.py) so
 the rotations are massless and are condensed statically (Guyan, exact for the stiffness): the mesh a floating frame sees has
@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import cho_factor, cho_solve
 
-from .sections import BladeBeamSections
+from .sections import BladeBeamSections, section_frame
 
 __all__ = ["BladeFE", "blade_fe", "element_stiffness", "element_geometric_stiffness", "axial_force_per_omega2",
            "outboard_mass"]
@@ -139,7 +139,6 @@ def _element_frames(sec: BladeBeamSections, section_frame) -> np.ndarray:
 
 def blade_fe(sec: BladeBeamSections) -> BladeFE:
     """The condensed finite-element blade of these sections (the blade at azimuth 0)."""
-    from .assembly import section_frame
     x = sec.x_nodes_m
     n = x.size - 1
     le = np.diff(x)

@@ -36,9 +36,21 @@ import numpy as np
 
 from turbine.beamdyn import BEAMDYN_TO_SECTION_FRAME, principal_sections
 from turbine.errors import ModelInputError
+from turbine.frames import chord_axis
 from turbine.report_table import read_report_blade_table
 
-__all__ = ["BladeBeamSections", "blade_beam_sections", "SHEAR_FACTOR", "ELASTODYN_DEFAULTS", "SECTION_SOURCES"]
+__all__ = ["BladeBeamSections", "blade_beam_sections", "section_frame", "SHEAR_FACTOR", "ELASTODYN_DEFAULTS",
+           "SECTION_SOURCES"]
+
+
+def section_frame(e_r: np.ndarray, e_in: np.ndarray, twist_rad: float) -> np.ndarray:
+    """Rotation matrix (columns: local x, y, z in X, Y, Z) of a blade node: x radial, y along
+    the chord toward the leading edge, z = x cross y, the twist toward feather of turbine/frames.py.
+    The section's bending stiffness about y is the flapwise one, about z the edgewise one."""
+    ci, co = chord_axis(twist_rad)
+    chord = ci * e_in + co * np.array([1.0, 0.0, 0.0])
+    return np.column_stack([e_r, chord, np.cross(e_r, chord)])
+
 
 SHEAR_FACTOR = 10.0
 """GA = 10 EA where no deck gives the shear stiffness: shear negligible (the reduced model is

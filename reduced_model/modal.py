@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import expm
 
+from .mbc import mbc_state_matrix
 from .statespace import ReducedSystem
 
 __all__ = ["MODE_GROUPS", "Mode", "frozen_modes", "monodromy", "floquet_multipliers",
@@ -190,7 +191,6 @@ def damped_multiblade_modes(system: ReducedSystem, damping_of_t=None, n_azimuth:
     averaged over n_azimuth azimuths (exact for an isotropic rotor without gravity). Of each kind
     the mode most in the blades' coordinates (the tower fore-aft mode also moves the collective
     flap coordinate); collective_out_over_in: the mode's collective flap over edge amplitude."""
-    from .stability import mbc_state_matrix
     s = system
     T = s.period_s if s.omega > 0 else 1.0
     mats = []
@@ -225,7 +225,6 @@ def multiblade_frequencies(system: ReducedSystem, n_azimuth: int = 24) -> dict:
     frequency itself is taken from the Floquet exponents (exact for the periodic system), on the
     branch nearest the MBC estimate; the two agree to round-off here (tests/test_frequencies.py).
     """
-    from .stability import mbc_state_matrix
     s = system.gyroscopic_only()
     rotating = s.omega > 0
     T = s.period_s if rotating else 1.0

@@ -135,7 +135,7 @@ def test_the_graph_covers_every_package():
     assert set(PACKAGES) <= set(MODULES)
     graph = import_graph()
     # a known edge of each kind: relative at module level, absolute across packages
-    assert "turbine.deck" in graph["turbine.blade"]
+    assert "turbine.deck" in graph["turbine.sections"]
     assert "turbine.case" in graph["reduced_model.stability"]
 
 

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .blade import BladeSections
+from .sections import BladeSections
 from .deck import _Deck, _resolve, find_decks
 from .errors import DeckError
 from .frames import twisted_stiffness

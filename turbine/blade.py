@@ -1,9 +1,10 @@
-"""Blade section properties and the generalized (modal) blade quantities of the paper (Section 2).
+"""The generalized (modal) blade quantities of the paper (Section 2), integrated over the blade's
+sections (turbine/sections.py, re-exported here).
 
 x runs from the blade root [m]; r = R_hub + x is the distance from the rotor axis.
 Mass and stiffness are interpolated linearly between the deck's stations and integrated on a
 fine grid, i.e. the continuous integral of the piecewise-linear distribution. With AdjBlMs =
-1.04536 that gives 17,609 kg (REFERENCE_VALUES.md §2), not the report's 17,740 kg, which
+1.04536 that gives 17,609 kg (turbine/data/nrel5mw/REFERENCE_VALUES.md §2), not the report's 17,740 kg, which
 belongs to FAST v7's element layout. We use the continuous 17,609 kg.
 """
 from __future__ import annotations
@@ -12,49 +13,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .deck import ElastoDynBlade
 from .frames import twisted_stiffness
 from .modeshapes import ModeShape
+from .sections import BladeSections, blade_sections
 
 __all__ = ["BladeSections", "BladeModalProperties", "blade_sections", "blade_modal_properties",
            "twisted_stiffness"]
-
-_N_GRID = 20001
-
-
-@dataclass(frozen=True)
-class BladeSections:
-    """Section properties on a fine grid along the blade."""
-    x_m: np.ndarray           # [m] from the root
-    mass_per_length: np.ndarray  # [kg/m]
-    ei_in: np.ndarray         # [N m^2] in the rotor plane (Eq. 8, frames of turbine/frames.py)
-    ei_out: np.ndarray        # [N m^2] out of the rotor plane
-    ei_inout: np.ndarray      # [N m^2] product term (turbine/frames.py: < 0 for twist toward feather)
-    twist_rad: np.ndarray     # [rad] structural twist, positive toward feather
-    hub_radius_m: float
-    source: str = "elastodyn"  # the deck they come from: 'elastodyn' or 'beamdyn'
-
-    @property
-    def length_m(self) -> float:
-        return float(self.x_m[-1])
-
-    def outboard_integral(self, f) -> np.ndarray:
-        """int_x^L f(s) ds at every grid point."""
-        seg = 0.5 * (f[1:] + f[:-1]) * np.diff(self.x_m)
-        c = np.concatenate(([0.0], np.cumsum(seg)))
-        return c[-1] - c
-
-
-def blade_sections(deck: ElastoDynBlade, length_m: float, hub_radius_m: float,
-                   n_grid: int = _N_GRID) -> BladeSections:
-    x = np.linspace(0.0, length_m, n_grid)
-    xs = deck.span_fraction * length_m
-    mu = np.interp(x, xs, deck.mass_per_length)
-    ef = np.interp(x, xs, deck.flap_stiffness)
-    ee = np.interp(x, xs, deck.edge_stiffness)
-    beta = np.interp(x, xs, deck.structural_twist_rad)
-    ei_in, ei_out, ei_io = twisted_stiffness(ee, ef, beta)
-    return BladeSections(x, mu, ei_in, ei_out, ei_io, beta, hub_radius_m)
 
 
 @dataclass(frozen=True)

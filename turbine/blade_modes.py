@@ -8,7 +8,7 @@ shape; a least-squares fit of that shape in ElastoDyn's form (x^2..x^6, tip = 1)
 while the best polynomial of that form (the Ritz minimum) would give 0.7305 Hz (measured). The
 shapes here need no fit: they are the clamped, non-rotating, twisted blade's modes, from
 Euler-Bernoulli finite elements (cubic Hermite, two bending directions coupled by the twist) on
-the reduced model's own sections (turbine/blade.py: EI_in, EI_out, EI_inout, mass), interpolated
+the reduced model's own sections (turbine/sections.py: EI_in, EI_out, EI_inout, mass), interpolated
 exactly as the elements do.
 """
 from __future__ import annotations
@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg import eigh
 
-from .blade import BladeSections
+from .sections import BladeSections
 from .errors import ModelInputError
 
 __all__ = ["computed_mode_shapes", "blade_fe_modes", "HermiteModeShape"]

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .blade_modes import computed_mode_shapes
 from .constants import PAPER_PHI_IN, PAPER_PHI_OUT
 from .errors import ModelInputError
 
@@ -49,6 +50,5 @@ def mode_shapes(source: str, length_m: float, blade=None, sections=None) -> tupl
     if source == "computed":
         if sections is None:
             raise ModelInputError("mode_shapes = 'computed' needs the blade's sections")
-        from .blade_modes import computed_mode_shapes
         return computed_mode_shapes(sections)
     raise ModelInputError(f"mode_shapes = {source!r} is not one of {', '.join(MODE_SHAPE_SOURCES)}")
