@@ -140,7 +140,6 @@ class Assembly:
     load_coord: np.ndarray | None = None      # (3, n_nodes, 3) positions in its force vector
     n_load: int = 0
     load_weights: np.ndarray | None = None    # (n_nodes, n_station) [m]
-    gravity_vector: np.ndarray | None = None  # constant part of the force vector [N]
     damper_k: np.ndarray | None = None        # (4,) passive stiffness, blades then nacelle
     damper_c: np.ndarray | None = None
     blade: str = "ge"                         # formulation (BLADE_FORMULATIONS)

@@ -25,7 +25,6 @@ from .model import quiet_settings, simulate
 
 __all__ = ["parked_modes", "natural_frequencies", "fit_damped_frequency"]
 
-_GROUPS = ("blade_in_plane", "blade_out_of_plane", "tower_side_side", "tower_fore_aft")
 _COUNT = {"blade_in_plane": 3, "blade_out_of_plane": 3, "tower_side_side": 1, "tower_fore_aft": 1}
 
 

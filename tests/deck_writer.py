@@ -13,9 +13,11 @@ _SHAPE = (1.75727905, -0.79941437, -0.02633243, 0.04514346, 0.02332429)
 
 
 def write_uniform_deck(folder, *, length_m=60.0, hub_radius_m=1.5, mass_kg_m=300.0, ei_flap=2e9, ei_edge=6e9,
-                       twist_deg=0.0, nacelle_mass_kg=1e9, damping_pct=0.5, n_stations=11) -> Path:
+                       twist_deg=0.0, nacelle_mass_kg=1e9, damping_pct=0.5, n_stations=11,
+                       tower_ei=5.0e11) -> Path:
     """The ElastoDyn main file's path. A very heavy nacelle on its springs holds the rotor nearly
-    clamped (the blade modes of a cantilever)."""
+    clamped (the blade modes of a cantilever). tower_ei [N m^2]: the tower's fore-aft and
+    side-to-side bending stiffness (uniform)."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     frac = np.linspace(0.0, 1.0, n_stations)
@@ -43,7 +45,7 @@ BlFract  PitchAxis  StrcTwst  BMassDen  FlpStff  EdgStff
 {shape("BldFl2Sh")}
 {shape("BldEdgSh")}
 """)
-    trow = "\n".join(f"{f:.4f}  5000.0  5.0e11  5.0e11" for f in (0.0, 0.5, 1.0))
+    trow = "\n".join(f"{f:.4f}  5000.0  {tower_ei:.6e}  {tower_ei:.6e}" for f in (0.0, 0.5, 1.0))
     (folder / "tower.dat").write_text(f"""------- ELASTODYN V1.00.* TOWER INPUT FILE -------------------------------------
 test tower
 ---------------------- TOWER PARAMETERS ----------------------------------------

@@ -33,8 +33,6 @@ PAPER_MASS_RATIO = 0.03
 PAPER_LQR_ALPHA = 1.0
 PAPER_LQR_BETA = 1e-10
 """Paper Eq. 50: Q = alpha I(24), R = beta I(4)."""
-PAPER_CABLE_TENSIONS_N = (100e3, 200e3)
-"""Paper Section 6.1-6.2: cable pre-tensions studied."""
 CABLE_YIELD_STRESS_PA = 250e6
 """Paper Section 6.2: mild steel cable, yield 250 MPa (100 kN -> 22 mm, 200 kN -> 32 mm)."""
 STEEL_YOUNGS_MODULUS_PA = 210e9
@@ -49,8 +47,6 @@ NREL_TOWER_SS_HZ = 0.3120
 """NREL report Table 9-1 (FAST): 1st tower side-to-side, full system, parked."""
 NREL_BLADE_DAMPING_RATIO = 0.00477465
 """NREL report Table 2-2: blade structural damping, 0.477465 % critical (also in the blade deck)."""
-NREL_TOWER_DAMPING_RATIO = 0.01
-"""NREL report Table 6-2: tower structural damping 1 % (also in the tower deck)."""
 NREL_RATED_ROTOR_SPEED_RPM = 12.1
 NREL_CUT_OUT_WIND_M_S = 25.0
 NREL_CUT_IN_WIND_M_S = 3.0

@@ -87,10 +87,3 @@ class SimulationResult:
         if self.failed:
             out["message"] = self.message
         return out
-
-    def to_pandas(self):
-        import pandas as pd
-        df = pd.DataFrame(self.q.T, columns=list(self.dof_names), index=pd.Index(self.t, name="t_s"))
-        for k, n in enumerate(self.actuator_names):
-            df[n] = self.u[k]
-        return df

@@ -1,6 +1,6 @@
 """Tower/nacelle as one mass on springs: Mn, kn side-to-side and fore-aft.
 
-The paper gives neither Mn nor kn. Our choice (MODEL.md §4):
+The paper gives neither Mn nor kn. Our choice (docs/model.md §4):
 - Mn = hub mass + nacelle mass + the tower's generalized mass int mu_t phi_t^2 dz with the
   ElastoDyn 1st fore-aft shape (TwFAM1Sh). The blades' own mass 3 m0 is added by the model
   (Nm = 3 m0 + Mn), so it is not in Mn.
@@ -21,6 +21,7 @@ import numpy as np
 
 from .blade import BladeModalProperties
 from .deck import ElastoDynTower
+from .errors import DeckError
 
 __all__ = ["NacelleTower", "nacelle_tower"]
 
@@ -28,7 +29,6 @@ __all__ = ["NacelleTower", "nacelle_tower"]
 @dataclass(frozen=True)
 class NacelleTower:
     mass_kg: float            # Mn, without the blades
-    tower_generalized_mass_kg: float
     k_side_side_n_m: float
     k_fore_aft_n_m: float
     c_side_side_n_s_m: float
@@ -37,10 +37,17 @@ class NacelleTower:
     target_fore_aft_hz: float
 
 
-def _kn(w, nm, m1, m2, ke, c):
+def _kn(w, nm, m1, m2, ke, c, tower: ElastoDynTower, direction: str):
     denom = ke - w**2 * m2
     if denom <= 0:
-        raise ValueError("tower target frequency is above the blade frequency; cannot tune kn")
+        # the closed form tunes the tower mode as the lower of the two coupled modes; a tower at or
+        # above the blade's own frequency is not that one-mass tower (it would be the upper mode)
+        field, blade_dir = ("TwSSStif", "edgewise") if direction == "side-to-side" else ("TwFAStif", "flapwise")
+        raise DeckError(tower.path, field,
+                        f"the tower's {direction} target frequency {w / (2 * np.pi):.4f} Hz is at or above the "
+                        f"lone blade's first {blade_dir} frequency {np.sqrt(ke / m2) / (2 * np.pi):.4f} Hz; the "
+                        "one-mass tower (tuned below the blade mode it couples to) needs a tower softer than the "
+                        "blades, a target below that frequency")
     return w**2 * nm + c * w**4 * m1**2 / denom
 
 
@@ -54,7 +61,7 @@ def nacelle_tower(tower: ElastoDynTower, tower_height_m: float, hub_mass_kg: flo
     mn = hub_mass_kg + nacelle_mass_kg + m_gen
     nm = mn + 3 * blade.m0
     w_ss, w_fa = 2 * np.pi * target_ss_hz, 2 * np.pi * target_fa_hz
-    k_ss = _kn(w_ss, nm, blade.m1_in, blade.m2_in, blade.ke_in, 1.5)
-    k_fa = _kn(w_fa, nm, blade.m1_out, blade.m2_out, blade.ke_out, 3.0)
-    return NacelleTower(mn, m_gen, k_ss, k_fa, 2 * damping_ratio * k_ss / w_ss,
+    k_ss = _kn(w_ss, nm, blade.m1_in, blade.m2_in, blade.ke_in, 1.5, tower, "side-to-side")
+    k_fa = _kn(w_fa, nm, blade.m1_out, blade.m2_out, blade.ke_out, 3.0, tower, "fore-aft")
+    return NacelleTower(mn, k_ss, k_fa, 2 * damping_ratio * k_ss / w_ss,
                         2 * damping_ratio * k_fa / w_fa, target_ss_hz, target_fa_hz)
