@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .assembly import Assembly
+from .system import Assembly
 
 __all__ = ["Observer"]
 

@@ -262,7 +262,7 @@ def test_fast_exudyn_build_gives_the_checked_builds_numbers(tmp_path):
 def test_states_between_long_steps_are_the_cubic_hermite_interpolant():
     # a cubic q(t) and its derivative are reproduced exactly from the step ends (analytic)
     from types import SimpleNamespace
-    from multibody_model.model import _Driver
+    from multibody_model.driver import StepDriver
     h, n = 0.02, 10
     t = np.arange(n + 1) * 0.01
     q_true = np.outer(2.0 * t**3 - t**2 + 0.5 * t + 0.3, np.ones(12))
@@ -271,7 +271,7 @@ def test_states_between_long_steps_are_the_cubic_hermite_interpolant():
                         u=np.zeros((n + 1, 4)), tension=np.zeros((n + 1, 3)), cable_force=np.zeros((n + 1, 3)))
     d.q[::2], d.qd[::2] = q_true[::2], v_true[::2]
     d.u[::2] = t[::2, None]
-    _Driver.fill_between_steps(d)
+    StepDriver.fill_between_steps(d)
     np.testing.assert_allclose(d.q, q_true, rtol=0, atol=1e-14)
     np.testing.assert_allclose(d.qd, v_true, rtol=0, atol=1e-12)
     np.testing.assert_allclose(d.u[:, 0], t, atol=1e-15)      # forces: linear between the steps
