@@ -1,4 +1,4 @@
-"""The reduced model's coordinates measured on the multibody state (MODEL.md §2).
+"""The reduced model's coordinates measured on the multibody state (docs/model.md §2).
 
 With the hub at p_h, blade i's unit vectors e_i, e_j at its azimuth psi_i (the rotating frame)
 and the tip at p_tip:  q_i,in = (p_tip - p_h) . e_j,  q_i,out = (p_tip - p_h) . X,

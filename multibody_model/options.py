@@ -51,10 +51,11 @@ class MultibodyOptions:
     threads: int = 1
     step_multiple: int = 2                # solver step = step_multiple x the case's dt (states Hermite-interpolated
                                           # between); 2: in-plane tip correlation 0.99992, std -0.25 % vs 1 (benchmarks)
-    load_jacobian: str = "zero"           # 'zero' (declared) or 'numerical' (Exudyn's default, before issue 13)
+    load_jacobian: str = "zero"           # 'zero' (declared) or 'numerical' (Exudyn's default: it
+                                          # differentiates the load object over all its coordinates)
     damping_scale: float = 1.0
     element_damping: str = "matrix"       # the beams' structural damping (ELEMENT_DAMPING): 'matrix' or
-                                          # 'connector' (a numerically differentiated dashpot per element, before issue 13's fourth round)
+                                          # 'connector' (a numerically differentiated dashpot per element)
     sections: str = "auto"                # blade sections: auto | beamdyn | report | elastodyn (sections.py)
     blade: str = "ge"                     # blade formulation (BLADE_FORMULATIONS)
     ffrf_modes: int = FFRF_EIGEN_MODES    # eigenmodes per floating-frame blade (plus six static modes)

@@ -6,7 +6,7 @@ differentiated by sympy, the blade integrals int mu(x) (.) dx are taken monomial
 
     d/dt dL/dq' - dL/dq + dR/dq' = Q,    L = T - V,  R = Rayleigh dissipation (Eq. 18-19),
 
-is linearised into M q'' + C q' + K q = f0(t) (+ cable forces). Frames (MODEL.md §1):
+is linearised into M q'' + C q' + K q = f0(t) (+ cable forces). Frames (docs/model.md §1):
 X downwind, Y side-to-side, Z up; i = (0, sin Psi, cos Psi), j = (0, cos Psi, -sin Psi), k = X.
 """
 from __future__ import annotations

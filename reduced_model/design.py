@@ -1,6 +1,6 @@
 """Controller design on the reduced model (paper Section 4.4): the LQR gain both models use.
 
-The plant is periodic, so the design model is a choice (MODEL.md §6):
+The plant is periodic, so the design model is a choice (docs/model.md §6):
 - 'frozen'   : A(t0), B(t0) at a given time (t0 = 0, the paper's default);
 - 'averaged' : A and B averaged over one rotor revolution.
 The cable force is not in the design model, as in the paper; it enters as a disturbance.

@@ -1,4 +1,4 @@
-"""Degrees of freedom of the reduced model, in the paper's order (Eq. 23-27, MODEL.md §2)."""
+"""Degrees of freedom of the reduced model, in the paper's order (Eq. 23-27, docs/model.md §2)."""
 from __future__ import annotations
 
 import numpy as np

@@ -138,7 +138,7 @@ def cable_forces(q, p, f, J, add_jacobian):
     """Add the cables' generalized forces to f (12) and, if add_jacobian, df/dq to J (12x12).
 
     paper (Eq. 32-34):  theta = d/l, Q_q = +T sin(theta), Q_d = -T sin(theta).
-    consistent (MODEL.md §5): a straight cable under constant tension T between the damper
+    consistent (docs/model.md §5): a straight cable under constant tension T between the damper
     (x0, phi0 q + d) and the tip (L, q): V = T sqrt(l^2 + D^2), D = d - (1 - phi0) q, so
     Q_d = -T D / sqrt(l^2 + D^2), Q_q = +T (1 - phi0) D / sqrt(l^2 + D^2).
     """

@@ -18,7 +18,7 @@ CABLE_MODELS = ("paper", "consistent")
 
 @dataclass(frozen=True)
 class ModelOptions:
-    """Choices where the paper and the physics part ways (MODEL.md §4-5).
+    """Choices where the paper and the physics part ways (docs/model.md §4-5).
 
     cable: 'paper' (Eq. 32-34, tip term only) or 'consistent' (geometric spring, both ends).
     damper_gravity: gravity on the damper masses (the paper omits it; the multibody model has it).

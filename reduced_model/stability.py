@@ -75,7 +75,7 @@ def floquet_stability(case: Case, include_cable: bool = True, steps: int = 200,
                       aero_damping: np.ndarray | None = None) -> dict:
     """Monodromy over one rotor period (parked: the eigenvalues of the constant A). aero_damping:
     an optional (2, 2) blade aerodynamic damping matrix in (q_in, q_out) [N s/m], added to every
-    blade (quasi-steady, issue 12); without it a two-way case (case.aero) gets two_way_damping."""
+    blade (quasi-steady, turbine/aero_damping.py); without it a two-way case (case.aero) gets two_way_damping."""
     s, A = _closed_loop(case, include_cable, aero_damping)
     if s.omega == 0:
         lam = np.linalg.eigvals(A(0.0))

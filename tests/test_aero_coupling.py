@@ -121,7 +121,7 @@ def test_two_way_needs_loads_with_derivatives(nrel):
 def test_reduced_free_decay_matches_the_linearized_damping(nrel):
     """The reduced model's free decay (12 m/s, two-way) against the damped MBC eigenvalues of its
     linearization with the BEM damping: the integrator, the per-step damping and the nacelle
-    coupling together (issue 12 asks 10 %; the integrator at 0.01 s is far better)."""
+    coupling together (the two-way aerodynamics' goal is 10 %; the integrator at 0.01 s is far better)."""
     case = steady_case(nrel, 12.0, 12.1, "two-way")
     pred = predicted_damping(case)
     got = decay_damping("reduced", case, pred)

@@ -195,7 +195,7 @@ def test_cable_terms_are_the_gradient_and_hessian_of_the_missing_energy():
 def test_free_decays_at_rated_speed_match_the_geometrically_exact_blade(nrel, device):
     """12.1 rpm, no gravity or wind, a tip pulse of a different size on each blade (collective
     and cyclic modes), the steel cable: blade 1's in-plane and out-of-plane tip and its damper
-    over 10 s correlate >= 0.999 with the geometrically exact blade's (issue 13's fidelity)."""
+    over 10 s correlate >= 0.999 with the geometrically exact blade's (the floating-frame blade's fidelity goal)."""
     from multibody_model import MultibodyOptions, simulate
     from turbine.case import Case
     from turbine.devices import make_devices

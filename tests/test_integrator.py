@@ -56,7 +56,7 @@ def test_parked_undamped_energy_is_conserved_over_600_s(nrel):
 
 
 def test_rotating_jacobi_integral_with_nacelle_held_and_no_gravity(nrel):
-    # MODEL.md §4: at constant Omega with the nacelle held and no gravity, T2 - T0 + V is conserved
+    # docs/model.md §4: at constant Omega with the nacelle held and no gravity, T2 - T0 + V is conserved
     dev = make_devices("ccatmd", nrel, cable_tension_n=200e3)
     p = ReducedSystem(build_parameters(nrel, dev, 12.1, ModelOptions(cable="consistent", gravity=False)),
                       True).gyroscopic_only().p

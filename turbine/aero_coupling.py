@@ -1,7 +1,7 @@
 """Two-way aerodynamic coupling, one definition for both models: the section loads to first
 order in the section's own velocity, about the undisturbed quasi-steady state.
 
-The stated way (issue 12): at every time and station the induction (a, a') is frozen at the
+The definition of the two-way aerodynamics: at every time and station the induction (a, a') is frozen at the
 steady BEM value for the undisturbed wind w that station sees then (the one-way solution); the
 section's velocity relative to the rigidly rotating rotor, v_out (downwind) and v_in (direction
 of rotation), in the frames of turbine/frames.py, enters the relative inflow, and the loads are

@@ -1,5 +1,5 @@
 """Quasi-steady aerodynamic damping of the blade: the BEM loads linearized in the section's own
-velocities, projected on the mode shapes (issue 12's independent check; no model involved).
+velocities, projected on the mode shapes (the two-way aerodynamics' independent check; no model involved).
 
 Per station (frames of turbine/frames.py: v_out downwind, v_in in the direction of rotation),
 the induction is frozen at its steady value (a, a' of the undisturbed BEM solution) and the

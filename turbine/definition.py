@@ -22,7 +22,7 @@ __all__ = ["Turbine", "load_turbine", "packaged_deck_dir", "packaged_turbines"]
 
 
 def packaged_deck_dir() -> Path:
-    """Folder of the packaged NREL 5-MW decks (copied from shared/data/nrel5mw)."""
+    """Folder of the packaged NREL 5-MW OpenFAST decks (turbine/data/nrel5mw)."""
     return Path(str(resources.files("turbine") / "data" / "nrel5mw"))
 
 

@@ -107,7 +107,7 @@ def make_devices(kind: str, turbine, *, mass_ratio: float = PAPER_MASS_RATIO,
     'den_hartog' (ratio 1/(1+mu), zeta = sqrt(3 mu / (8 (1+mu)^3))). mu is the damper mass over
     the blade mass as in the paper (not over the modal mass). damping_ratio overrides zeta.
     rotation_corrected: a blade damper's effective stiffness in rotation is k - m Omega^2
-    (MODEL.md §5); True adds m Omega^2 so the rotating damper is at the tuning frequency.
+    (docs/model.md §5); True adds m Omega^2 so the rotating damper is at the tuning frequency.
     """
     if tuning not in TUNINGS:
         raise ModelInputError(f"tuning = {tuning!r} is not one of {', '.join(TUNINGS)}")

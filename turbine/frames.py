@@ -1,6 +1,6 @@
 """The frames and sign conventions every part of ccatmd follows (drawing: docs/frames.md).
 
-Inertial (MODEL.md §1): X downwind (fore-aft), Y side-to-side, Z up; gravity along -Z.
+Inertial (docs/model.md §1): X downwind (fore-aft), Y side-to-side, Z up; gravity along -Z.
 Blade i at azimuth psi_i (0 = pointing up), rotating unit vectors:
 - e_r = (0, sin psi, cos psi): radial, root to tip;
 - e_in = (0, cos psi, -sin psi): in-plane, positive in the direction of rotation, i.e. toward

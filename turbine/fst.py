@@ -2,7 +2,7 @@
 
 Only the file names are read (EDFile, AeroFile, BDBldFile(1), CompElast); paths are relative to
 the .fst, as OpenFAST takes them. A BeamDyn blade named by the .fst is the blade of both models
-whenever the file exists (the issue's order: BeamDyn when the turbine has one), also with
+whenever the file exists (the order of preference: BeamDyn when the turbine has one), also with
 CompElast = 1, where OpenFAST itself would run the ElastoDyn blade (the IEA 15 MW's own .fst files
 are such): load_turbine says so on stderr, and `--beamdyn none` keeps the ElastoDyn blade. With
 CompElast = 2 the file must exist.

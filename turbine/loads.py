@@ -1,7 +1,7 @@
 """Aerodynamic loads for both models: turbulent wind -> rotational sampling -> quasi-steady BEM
 -> distributed loads pN, pT (time x blade x station) -> generalized loads by virtual work.
 
-Generalized loads (paper Eq. 37-43, MODEL.md §7), with the tip-normalised mode shapes:
+Generalized loads (paper Eq. 37-43, docs/model.md §7), with the tip-normalised mode shapes:
   P_i,in = int pT phi_in dx,  P_i,out = int pN phi_out dx,
   nacelle fore-aft = sum_i int pN dx,  side-to-side = sum_i int pT cos(Psi_i) dx
 (pT acts along j, whose side-to-side component is cos Psi). Gravity is not in these arrays:

@@ -10,7 +10,7 @@ __all__ = ["SimulationResult", "signal_stats", "package_version", "DOF_NAMES", "
 
 DOF_NAMES = ("q1_in", "d1", "q2_in", "d2", "q3_in", "d3", "qn_in", "dn_in",
              "q1_out", "q2_out", "q3_out", "qn_out")
-"""12 DOFs (MODEL.md §2): blade in-plane tip q_i,in and damper d_i (relative, in-plane), nacelle
+"""12 DOFs (docs/model.md §2): blade in-plane tip q_i,in and damper d_i (relative, in-plane), nacelle
 side-to-side qn_in and its damper dn_in (relative), blade out-of-plane tips, nacelle fore-aft. [m]
 Both models report their results under these names."""
 
@@ -39,7 +39,7 @@ def signal_stats(x: np.ndarray) -> dict:
 
 @dataclass(frozen=True)
 class SimulationResult:
-    """Time histories of one run, by DOF name (reduced model's names and order, MODEL.md §2).
+    """Time histories of one run, by DOF name (reduced model's names and order, docs/model.md §2).
 
     t: (n_t,) [s]; q, qd: (n_dof, n_t) [m], [m/s]; u: (n_u, n_t) actuator forces [N];
     cable_force: (3, n_t) force of each blade's cable on its damper along -d [N] (zeros without
@@ -70,7 +70,7 @@ class SimulationResult:
         return self.qd[self.dof_names.index(name)]
 
     def stats(self) -> dict:
-        """The summary fields of `ccatmd simulate --json` (CLI.md)."""
+        """The summary fields of `ccatmd simulate --json` (docs/cli.md)."""
         out = {"tip_in_plane_m": signal_stats(self.dof("q1_in")),
                "tip_out_of_plane_m": signal_stats(self.dof("q1_out"))}
         strokes = [self.dof(n) for n in ("d1", "d2", "d3") if n in self.dof_names]
