@@ -260,7 +260,7 @@ def _read_coordinates(asm: Assembly, devices: DeviceSet, omega0_rad_s: float):
         extra = [asm.modal_coord.ravel()]
         if asm.cables:
             extra += [asm.hub_coord] + [mbs.GetNodeODE2Index(nd) + np.arange(6) for nd in asm.damper_nodes]
-        asm._extra_index = np.concatenate(extra)
+        asm.extra_index = np.concatenate(extra)
         asm._psi_all = np.array([fb.node_psi for fb in asm.floating])
         if asm.cables:
             nm = asm.modal_coord.shape[1]

@@ -53,7 +53,7 @@ class Assembly:
     carrier_size: int = 0                     # ffrf: size of the load carrier's force vector
     gravity_m_s2: float = 0.0
     _extra_size: int = 0
-    _extra_index: np.ndarray | None = None
+    extra_index: np.ndarray | None = None     # ffrf: ODE2 indices of the modal_extra object's coordinates
     _psi_all: np.ndarray | None = None        # ffrf: (3, n_nodes, 3, nm) mode shapes of the axis nodes
     _cable_index: list | None = None          # ffrf: per blade, its cable's coordinates in the extra object
     modal_extra: int = -1                     # ffrf: ObjectGenericODE2 on the modal (+ hub, damper) coordinates
@@ -154,7 +154,7 @@ class Assembly:
                     gl = np.outer(g, lg + 0.5 * g)
                     Kb += kc[i] * (gl + gl.T)
                 K[np.ix_(idx, idx)] += Kb
-                f[idx] += -T * g + Kb @ z[self._extra_index[idx]]
+                f[idx] += -T * g + Kb @ z[self.extra_index[idx]]
         self.mbs.SetObjectParameter(self.modal_extra, "stiffnessMatrix", matrix_container(K))
         self.mbs.SetObjectParameter(self.modal_extra, "forceVector", f)
 

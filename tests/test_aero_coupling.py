@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 
 from reduced_model import simulate
-from turbine.aero_coupling import derivative_table, generalized_damping, modal_weights
+from turbine.aero_coupling import MODAL_WEIGHTS, derivative_table, generalized_damping, modal_weights
 from turbine.aero_damping import frozen_induction_loads
-from turbine.bem import _span_weights, solve_bem
+from turbine.bem import solve_bem
 from turbine.case import Case
 from turbine.devices import make_devices
 from turbine.errors import ModelInputError
@@ -73,7 +73,8 @@ def test_first_order_error_is_second_order_in_the_velocity(nrel):
     x = aero.span_m
     p0 = frozen_induction_loads(aero, res.a, res.a_prime, U, OM, th)
     d = tab.at(U)
-    w_in, w_out = _span_weights(x, b.phi_in), _span_weights(x, b.phi_out)
+    W = modal_weights(x, b.phi_in, b.phi_out)
+    w_in, w_out = W[:, MODAL_WEIGHTS.index("A_in")], W[:, MODAL_WEIGHTS.index("A_out")]   # int L_s phi dx
 
     def rel_err(v):
         vi, vo = v * b.phi_in(x), v * b.phi_out(x)

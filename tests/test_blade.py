@@ -83,11 +83,29 @@ def test_centrifugal_axial_force_of_a_uniform_blade():
     assert b.m2_in == pytest.approx(mu * L / 5, rel=1e-6)
 
 
-def test_tower_stiffness_targets_parked_frequencies(nrel):
-    # the closed-form kn must put the parked 8-DOF model's tower modes at Table 9-1's values
+def test_tower_targets_are_the_reports_and_kn_solves_the_two_mode_problem(nrel):
+    """kn is tuned (turbine/tower.py), so the parked tower frequencies are a calibration. Checked
+    instead: the targets are the NREL report's Table 9-1 full-system values (0.3120 Hz
+    side-to-side, 0.3240 Hz fore-aft); kn solves the nacelle + blade problem it is derived from,
+    set up here from the kinematics and solved as a generalized eigenvalue problem: the nacelle x
+    (mass Nm = Mn + 3 m0) moves the n blades' coordinate q in phase (fore-aft: the collective
+    flap, n = 3; side-to-side: the cyclic edge, n = sum cos^2 Psi_i = 3/2), M = [[Nm, n m1],
+    [n m1, n m2]], K = diag(kn, n ke), its lower mode at the target; and the full parked model,
+    with what that problem leaves out (the flap-edge coupling kc, the other blade modes), keeps
+    its tower modes within 0.2 % of it."""
+    from scipy.linalg import eigh
     from reduced_model import natural_frequencies, system_for
     from turbine.case import Case
     from turbine.devices import make_devices
+    nac, b = nrel.nacelle, nrel.blade
+    assert nac.target_side_side_hz == 0.3120 and nac.target_fore_aft_hz == 0.3240
+    nm = nac.mass_kg + 3 * b.m0
+    for kn, m1, m2, ke, n, target in ((nac.k_side_side_n_m, b.m1_in, b.m2_in, b.ke_in, 1.5, 0.3120),
+                                      (nac.k_fore_aft_n_m, b.m1_out, b.m2_out, b.ke_out, 3.0, 0.3240)):
+        M = np.array([[nm, n * m1], [n * m1, n * m2]])
+        K = np.diag([kn, n * ke])
+        lowest = np.sqrt(eigh(K, M, eigvals_only=True)[0]) / (2 * np.pi)
+        assert lowest == pytest.approx(target, rel=1e-9)
     f = natural_frequencies(system_for(Case(nrel, make_devices("none", nrel), rpm=0.0)))
-    assert f["tower_side_side_hz"] == pytest.approx(0.312, rel=2e-3)
-    assert f["tower_fore_aft_hz"] == pytest.approx(0.324, rel=2e-3)
+    assert f["tower_side_side_hz"] == pytest.approx(0.3120, rel=2e-3)
+    assert f["tower_fore_aft_hz"] == pytest.approx(0.3240, rel=2e-3)

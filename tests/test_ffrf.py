@@ -167,7 +167,7 @@ def test_cable_terms_are_the_gradient_and_hessian_of_the_missing_energy():
     for r, c, v in Km["triplets"]:
         K[int(r), int(c)] += v
     f = np.asarray(mbs.GetObjectParameter(asm.modal_extra, "forceVector"))
-    idx = asm._extra_index
+    idx = asm.extra_index
     k = asm.cable_stiffness_n_m
 
     def lengths(z):
