@@ -85,3 +85,21 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     if run:
         terminalreporter.write_line(f"ccatmd validation ({run['plan']} plan): report {run['report']}, "
                                     f"recording {run['rrd']}, full arrays {run['rrd'].with_suffix('.parquet')}")
+
+
+# --- synthetic runs for the families of checks (tests/test_checks_*.py) ----------------------------
+@pytest.fixture
+def make_result():
+    """A factory of SimulationResults with given series: make_result(t, q1_in=..., d1=..., ...);
+    DOFs not given are zero, cable_tension (3, n_t) defaults to zeros."""
+    from turbine.result import ACTUATOR_NAMES, DOF_NAMES, SimulationResult
+
+    def make(t, model="reduced", cable_tension=None, u=None, meta=None, failed=False, **series):
+        q = np.zeros((len(DOF_NAMES), t.size))
+        for name, x in series.items():
+            q[DOF_NAMES.index(name)] = x
+        return SimulationResult(model, t, q, np.zeros_like(q), DOF_NAMES,
+                                np.zeros((len(ACTUATOR_NAMES), t.size)) if u is None else u, ACTUATOR_NAMES,
+                                np.zeros((3, t.size)), np.zeros((3, t.size)) if cable_tension is None else cable_tension,
+                                meta=dict(meta or {}), failed=failed)
+    return make

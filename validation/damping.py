@@ -1,5 +1,5 @@
 """Modal damping under two-way aerodynamics: each model's free decay against the linearized
-prediction (issue 12's independent check).
+prediction: an independent check of the two-way aerodynamics.
 
 State: uniform steady wind (no turbulence, no shear), no gravity, the blades' collective modes
 (a pulse the same on every blade, so the in-plane mode does not move the nacelle side to side).

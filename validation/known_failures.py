@@ -1,8 +1,8 @@
 """Checks of `ccatmd validate` that fail for a known physical reason, with the finding that
 explains each (the pytest validation suite marks them xfail, strict: a check that starts to pass
 has to be looked at, and so does a new failure). Keyed by plan; the full plan's list is the
-verdict of 2026-12-16 (README, 600 s, seed 1), after the flap-edge sign fix (issue 11) and with
-the two-way aerodynamics of issue 12."""
+verdict of 2026-12-16 (README, 600 s, seed 1), after the fix of the flap-edge coupling's sign and
+with the two-way aerodynamics (the blades' velocities in the inflow)."""
 
 _RITZ = ("one assumed shape per direction (paper Eq. 49) makes the reduced model's in-plane mode 1.1 % stiffer "
          "than the beam (finding frequency_gap_vs_bandwidth)")

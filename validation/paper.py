@@ -1,4 +1,4 @@
-"""`ccatmd paper`: the paper's case table (MODEL.md §8) run on both models, ours beside theirs.
+"""`ccatmd paper`: the paper's case table (docs/model.md §8) run on both models, ours beside theirs.
 
 The reduced model runs every case on every seed, with the paper's cable forces (to reproduce its
 numbers) and with the consistent ones; the multibody model runs every case on the first seed

@@ -1,4 +1,4 @@
-"""The paper's reported results (Fitzgerald & Basu 2014, Section 6; restated in MODEL.md §8).
+"""The paper's reported results (Fitzgerald & Basu 2014, Section 6; restated in docs/model.md §8).
 
 Reductions of the blade in-plane tip response vs the uncontrolled blade unless the key says
 otherwise, in percent; forces in N. All at 12.1 rpm, 600 s, dampers at 0.75 L, mass ratio 3 %.

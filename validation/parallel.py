@@ -1,13 +1,20 @@
 """Independent runs on the local cores: a Dask LocalCluster (processes, bound to 127.0.0.1, no
-dashboard), the same kind `ccatmd sweep` uses; or in this process when one worker is asked for."""
+dashboard), the same kind `ccatmd sweep` uses, or an existing Dask scheduler; or in this process
+when one worker is asked for. Finished runs can be kept in a run store and loaded on a resume."""
 from __future__ import annotations
 
 import contextlib
+import dataclasses
+import hashlib
+import io
 import os
+import pickle
 import sys
 import time
+import uuid
+from pathlib import Path
 
-__all__ = ["local_client", "run_jobs", "default_workers"]
+__all__ = ["local_client", "dask_client", "run_jobs", "default_workers", "job_key"]
 
 
 def default_workers() -> int:
@@ -28,6 +35,84 @@ def local_client(workers: int):
         cluster.close()
 
 
+@contextlib.contextmanager
+def dask_client(workers: int, scheduler: str | None = None):
+    """A Client of the Dask scheduler at `scheduler` (an address, as `ccatmd sweep --scheduler`
+    takes), or of a local cluster of `workers` processes when there is none."""
+    if not scheduler:
+        with local_client(workers) as client:
+            yield client
+        return
+    from dask.distributed import Client
+
+    from turbine.errors import ModelInputError
+    try:
+        client = Client(scheduler, timeout="20s")
+    except (OSError, ValueError, TypeError) as e:
+        raise ModelInputError(f"--scheduler = {scheduler!r}: cannot connect ({type(e).__name__}: "
+                              f"{str(e).splitlines()[0] if str(e) else ''})") from None
+    try:
+        yield client
+    finally:
+        client.close()
+
+
+def _result_neutral(x):
+    """An argument with the fields that do not change a result (a progress bar) at their default."""
+    if dataclasses.is_dataclass(x) and not isinstance(x, type) and "progress" in {f.name for f in dataclasses.fields(x)}:
+        return dataclasses.replace(x, progress=False)
+    return x
+
+
+def _stable_pickle(obj) -> bytes:
+    """Pickle bytes that depend on the values only: without the memo (which records which equal
+    objects happen to be one object), and, for cyclic objects where that is impossible, with it."""
+    buf = io.BytesIO()
+    p = pickle.Pickler(buf, protocol=4)
+    p.fast = True
+    try:
+        p.dump(obj)
+    except (ValueError, RecursionError):
+        return pickle.dumps(obj, protocol=4)
+    return buf.getvalue()
+
+
+def job_key(fn, args: tuple, kwargs: dict) -> str:
+    """The run-store key of a job: sha256 of its function's module and qualified name and of its
+    pickled arguments (a progress flag set to its default: it changes no result)."""
+    h = hashlib.sha256(f"{fn.__module__}:{fn.__qualname__}".encode())
+    h.update(_stable_pickle((tuple(_result_neutral(a) for a in args),
+                             sorted((k, _result_neutral(v)) for k, v in kwargs.items()))))
+    return h.hexdigest()
+
+
+class _RunStore:
+    """Each job's result as <folder>/<job_key>.pkl, written atomically as soon as it is known."""
+
+    def __init__(self, folder, jobs: dict):
+        self.folder = Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+        # every key before any job runs: a job may fill a cache in an argument another job shares
+        self.keys = {k: job_key(fn, a, kw) for k, (fn, a, kw) in jobs.items()}
+
+    def path(self, name) -> Path:
+        return self.folder / f"{self.keys[name]}.pkl"
+
+    def kept(self) -> dict:
+        out = {}
+        for name in self.keys:
+            if self.path(name).is_file():
+                with open(self.path(name), "rb") as f:
+                    out[name] = pickle.load(f)
+        return out
+
+    def keep(self, name, result) -> None:
+        from validation.output import atomic_path
+        with atomic_path(self.path(name)) as tmp:
+            with open(tmp, "wb") as f:
+                pickle.dump(result, f, protocol=pickle.HIGHEST_PROTOCOL)
+
+
 def _progress(label, done, total, t0):
     el = time.perf_counter() - t0
     eta = el / done * (total - done) if done else float("nan")
@@ -36,25 +121,38 @@ def _progress(label, done, total, t0):
           file=sys.stderr, flush=True)
 
 
-def run_jobs(jobs: dict, workers: int, progress: bool = True, label: str = "runs") -> dict:
-    """{name: (fn, args, kwargs)} -> {name: fn(*args, **kwargs)}. workers = 1 runs them here, one
-    after the other; more runs them on a local Dask cluster, longest first (the order given), with
-    a progress bar of the runs done. An exception in a job is raised here."""
-    if workers <= 1 or len(jobs) <= 1:
-        return {k: fn(*a, **kw) for k, (fn, a, kw) in jobs.items()}
+def run_jobs(jobs: dict, workers: int, progress: bool = True, label: str = "runs", scheduler: str | None = None,
+             run_store: Path | None = None, resume: bool = False) -> dict:
+    """{name: (fn, args, kwargs)} -> {name: fn(*args, **kwargs)}. workers = 1 (and no scheduler)
+    runs them here, one after the other; more runs them on a local Dask cluster, or on the Dask
+    scheduler at `scheduler`, longest first (the order given), with a progress bar of the runs
+    done. With a run_store (a folder) each result is kept there as soon as it is known
+    (job_key); resume=True loads the kept ones instead of running them. An exception in a job is
+    raised here."""
+    store = _RunStore(run_store, jobs) if run_store is not None else None
+    out = store.kept() if store is not None and resume else {}
+    todo = {k: job for k, job in jobs.items() if k not in out}
+    if not todo or (not scheduler and (workers <= 1 or len(todo) <= 1)):
+        for k, (fn, a, kw) in todo.items():
+            out[k] = fn(*a, **kw)
+            if store is not None:
+                store.keep(k, out[k])
+        return {k: out[k] for k in jobs}
     from dask.distributed import as_completed
-    out = {}
     t0 = time.perf_counter()
-    with local_client(min(workers, len(jobs))) as client:
+    run_id = uuid.uuid4().hex[:8]      # task keys of their own on a scheduler other clients share
+    with dask_client(min(workers, len(todo)), scheduler) as client:
         futs = {}
-        for i, (k, (fn, a, kw)) in enumerate(jobs.items()):
+        for i, (k, (fn, a, kw)) in enumerate(todo.items()):
             # large arguments (cases with their load arrays) go to the workers as data, not in the graph
             a = [x if isinstance(x, (int, float, str, bool, type(None))) else client.scatter(x) for x in a]
-            futs[client.submit(fn, *a, pure=False, key=f"ccatmd-{i}", **kw)] = k
+            futs[client.submit(fn, *a, pure=False, key=f"ccatmd-{run_id}-{i}", **kw)] = k
         if progress:
-            _progress(label, 0, len(jobs), t0)
+            _progress(label, len(out), len(jobs), t0)
         for fut in as_completed(list(futs)):
             out[futs[fut]] = fut.result()
+            if store is not None:
+                store.keep(futs[fut], out[futs[fut]])
             if progress:
                 _progress(label, len(out), len(jobs), t0)
     if progress:
