@@ -117,17 +117,52 @@ def test_validate_bad_duration_exits_2_and_writes_nothing(tmp_path, capsys):
     assert not (out / "report.md").exists()
 
 
+# What Fitzgerald & Basu (2014) Section 6.1 states, read from its text (in-plane tip, % vs the
+# uncontrolled blade unless named; force in N):
+#   12 m/s, TMD: "peak-to-peak reductions of up to 22.5 percent ... when the passive TMDs are used"
+#   12 m/s, 100 kN: "up to 36 percent compared to the uncontrolled blade and ... 24 percent when compared to
+#     the passively controlled blade", peak "reduced by 15 percent", standard deviation "by 23 percent",
+#     "up to 29 percent when compared to the ATMD", out-of-plane "up to 20 percent", force "10 kN"
+#   12 m/s, 200 kN: "41 percent ... and up to 38 percent when compared to the passively controlled blade",
+#     peak "10 percent", standard deviation "34 percent", "up to 43 percent when compared to the ATMD",
+#     out-of-plane "up to 23 percent", force "5 kN"
+#   18 m/s, TMD: "peak-to-peak reductions of 46 percent", peak "by 8 percent"
+#   18 m/s, 200 kN: "67 percent ... and 33 percent when compared to the passively controlled blade", peak
+#     "15 percent", standard deviation "36 percent", "up to 25 percent when compared to the ATMD",
+#     out-of-plane "up to 29 percent"
+PAPER_SECTION_6_1 = {
+    "12_tmd": {"p2p_reduction_pct": 22.5},
+    "12_ccatmd100": {"p2p_reduction_pct": 36, "p2p_vs_tmd_pct": 24, "peak_reduction_pct": 15, "std_reduction_pct": 23,
+                     "p2p_vs_atmd_pct": 29, "out_of_plane_p2p_reduction_pct": 20, "peak_force_N": 10e3},
+    "12_ccatmd200": {"p2p_reduction_pct": 41, "p2p_vs_tmd_pct": 38, "peak_reduction_pct": 10, "std_reduction_pct": 34,
+                     "p2p_vs_atmd_pct": 43, "out_of_plane_p2p_reduction_pct": 23, "peak_force_N": 5e3},
+    "18_tmd": {"p2p_reduction_pct": 46, "peak_reduction_pct": 8},
+    "18_ccatmd200": {"p2p_reduction_pct": 67, "p2p_vs_tmd_pct": 33, "peak_reduction_pct": 15, "std_reduction_pct": 36,
+                     "p2p_vs_atmd_pct": 25, "out_of_plane_p2p_reduction_pct": 29},
+}
+
+
 def test_paper_command_writes_the_side_by_side_table(tmp_path, capsys):
     out = tmp_path / "paper"
     code = main(["paper", "--seeds", "2", "--duration", "20", "--no-multibody", "--out", str(out), "--json", "--quiet"])
     assert code == 0
     d = json.loads(capsys.readouterr().out)
     cases = {c["case"]: c for c in d["cases"]}
+    # the paper's controlled cases: TMD, ATMD, CCATMD 100 and 200 kN at 12 m/s; TMD, ATMD, 200 kN at 18 m/s
     assert set(cases) == {"12_tmd", "12_atmd", "12_ccatmd100", "12_ccatmd200", "18_tmd", "18_atmd", "18_ccatmd200"}
-    c = cases["12_ccatmd200"]
-    assert c["paper"]["p2p_reduction_pct"] == 41.0            # MODEL.md §8
-    s = c["ours"]["reduced_paper_cable"]["p2p_reduction_pct"]
-    assert s["n"] == 2 and np.isfinite(s["mean"]) and np.isfinite(s["std"])
+    # the paper column is what Section 6.1 states, nothing more, and the report's table shows it
+    report = (out / "report.md").read_text()
+    for label, c in cases.items():
+        assert c["paper"] == PAPER_SECTION_6_1.get(label, {}), label
+        for k, v in c["paper"].items():
+            assert f"| {label} | {k} | {v:g} |" in report, (label, k)
+    # ours: mean and std over the two seeds of a reduction 100 (1 - x / x_uncontrolled) of positive statistics
+    for c in cases.values():
+        for variant, stats in c["ours"].items():
+            for k, s in stats.items():
+                assert s["n"] == 2 and np.isfinite(s["mean"]) and s["std"] >= 0.0, (variant, k)
+                if k.endswith("_pct"):
+                    assert s["mean"] < 100.0, (variant, k)
     assert (out / "report.md").is_file() and (out / "paper.rrd").is_file()
     assert list(out.glob("paper_12ms_*.png"))
     # TI 30 % dips below cut-in at a few samples; the share is reported, not hidden
@@ -136,8 +171,8 @@ def test_paper_command_writes_the_side_by_side_table(tmp_path, capsys):
 
 @pytest.mark.slow
 def test_full_validation_600_s(nrel):
-    # the README's main job: five cases, 600 s, both models; every check evaluated, the ones the
-    # issue names hold or fail with the physics named in the findings
+    # the README's main job: five cases, 600 s, both models; every check evaluated, each holding or
+    # failing with the physics named in the findings
     from validation.parallel import default_workers
     v = run_validation(nrel, ValidationPlan(), verbose=False, workers=default_workers())
     by = {c.name: c for c in v["checks"]}
@@ -155,3 +190,41 @@ def test_full_validation_600_s(nrel):
     failing = {c.name for c in v["checks"] if not c.passed}
     assert failing == set(KNOWN_FAILURES["full"]), (sorted(failing - set(KNOWN_FAILURES["full"])),
                                                     sorted(set(KNOWN_FAILURES["full"]) - failing))
+
+
+TINY = ValidationPlan(duration_s=4.0, cases=("none",), constant_tension_case=None, campbell_rpm=(0.0, 12.1),
+                      multibody_campbell_rpm=(0.0, 12.1), two_way=False, formulations=False)
+
+
+def test_an_interrupted_validation_resumes_from_its_kept_runs(nrel, tmp_path, monkeypatch):
+    import functools
+
+    import multibody_model
+    import multibody_model.frequencies as mb_frequencies
+    reference = run_validation(nrel, TINY, MB, verbose=False)
+    simulate, frequencies = multibody_model.simulate, mb_frequencies.natural_frequencies
+    calls = []
+
+    def counted(fn, fail=False):
+        @functools.wraps(fn)          # the same module and name: the same run-store key
+        def job(*a, **kw):
+            calls.append(fn.__name__)
+            if fail:
+                raise KeyboardInterrupt("interrupted after the first run")
+            return fn(*a, **kw)
+        return job
+    store = tmp_path / "runs"
+    # the first job (the uncontrolled run) finishes and is kept; the eigenvalues after it are interrupted
+    monkeypatch.setattr(multibody_model, "simulate", counted(simulate))
+    monkeypatch.setattr(mb_frequencies, "natural_frequencies", counted(frequencies, fail=True))
+    with pytest.raises(KeyboardInterrupt):
+        run_validation(nrel, TINY, MB, verbose=False, run_store=store, resume=True)
+    assert calls == ["simulate", "natural_frequencies"] and len(list(store.glob("*.pkl"))) == 1
+    calls.clear()
+    monkeypatch.setattr(mb_frequencies, "natural_frequencies", counted(frequencies))
+    resumed = run_validation(nrel, TINY, MB, verbose=False, run_store=store, resume=True)
+    assert calls == ["natural_frequencies", "natural_frequencies"]       # the kept run is not run again
+    assert len(list(store.glob("*.pkl"))) == 3 and not list(store.glob(".*"))
+    as_numbers = lambda v: [(c.name, c.value, c.reference, c.passed) for c in v["checks"]]
+    assert as_numbers(resumed) == as_numbers(reference)
+    assert [f.get("value") for f in resumed["findings"]] == [f.get("value") for f in reference["findings"]]

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
@@ -57,10 +58,12 @@ def case_metrics(s: dict, none: dict, tmd: dict | None, atmd: dict | None) -> di
 
 
 def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = True, pitch_deg: float | None = 0.0,
-              mb_options=None, verbose: bool = True, multibody_seeds: int = 1, workers: int = 1) -> dict:
+              mb_options=None, verbose: bool = True, multibody_seeds: int = 1, workers: int = 1,
+              scheduler: str | None = None, run_store: Path | None = None, resume: bool = False) -> dict:
     """The paper's cases on `seeds` seeds (reduced model, both cable models) and on the first
     `multibody_seeds` of them in the multibody model (independent runs: in parallel on
-    `workers` local processes, validation/parallel.py)."""
+    `workers` local processes or on the Dask scheduler at `scheduler`; with a run_store each
+    finished multibody run is kept there and resume=True loads the kept ones, validation/parallel.py)."""
     import sys
 
     from validation.parallel import run_jobs
@@ -121,10 +124,14 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
                 mbo = mb_options or MultibodyOptions()
                 for aero in ("one-way", "two-way"):
                     mb_jobs[(label, seed, aero)] = (mb_sim, (replace(case, aero=aero),
-                                                             replace(mbo, progress=verbose and workers <= 1)), {})
+                                                             replace(mbo, progress=verbose and workers <= 1
+                                                                     and not scheduler)), {})
     if mb_jobs:
-        log(f"{len(mb_jobs)} multibody runs ({duration_s:g} s) on {max(workers, 1)} worker(s)")
-        for (label, seed, aero), m in run_jobs(mb_jobs, workers, progress=verbose, label="multibody").items():
+        log(f"{len(mb_jobs)} multibody runs ({duration_s:g} s) on "
+            f"{'the scheduler at ' + scheduler if scheduler else f'{max(workers, 1)} worker(s)'}")
+        done = run_jobs(mb_jobs, workers, progress=verbose, label="multibody", scheduler=scheduler, run_store=run_store,
+                        resume=resume)
+        for (label, seed, aero), m in done.items():
             variant = "multibody" if aero == "one-way" else "multibody_two_way"
             if seed == 1:
                 runs[label][variant] = m

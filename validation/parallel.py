@@ -57,32 +57,46 @@ def dask_client(workers: int, scheduler: str | None = None):
         client.close()
 
 
-def _result_neutral(x):
-    """An argument with the fields that do not change a result (a progress bar) at their default."""
-    if dataclasses.is_dataclass(x) and not isinstance(x, type) and "progress" in {f.name for f in dataclasses.fields(x)}:
-        return dataclasses.replace(x, progress=False)
-    return x
+class _ResultPickler(pickle.Pickler):
+    """Pickles what decides a result: a dataclass's progress flag (a progress bar) at False and
+    the wall-clock timings of its meta dict (keys ending in 'wall_s') left out."""
+
+    def reducer_override(self, obj):
+        if not dataclasses.is_dataclass(obj) or isinstance(obj, type):
+            return NotImplemented
+        rv = obj.__reduce_ex__(4)
+        if not (isinstance(rv, tuple) and len(rv) > 2 and isinstance(rv[2], dict)):
+            return NotImplemented
+        state = dict(rv[2])
+        if state.get("progress") is True:
+            state["progress"] = False
+        if isinstance(state.get("meta"), dict):
+            state["meta"] = {k: v for k, v in state["meta"].items() if not str(k).endswith("wall_s")}
+        return (*rv[:2], state, *rv[3:])
 
 
 def _stable_pickle(obj) -> bytes:
     """Pickle bytes that depend on the values only: without the memo (which records which equal
-    objects happen to be one object), and, for cyclic objects where that is impossible, with it."""
-    buf = io.BytesIO()
-    p = pickle.Pickler(buf, protocol=4)
-    p.fast = True
-    try:
-        p.dump(obj)
-    except (ValueError, RecursionError):
-        return pickle.dumps(obj, protocol=4)
-    return buf.getvalue()
+    objects happen to be one object) where the objects allow it (no cycles), and without what
+    changes no result (_ResultPickler)."""
+    for fast in (True, False):
+        buf = io.BytesIO()
+        p = _ResultPickler(buf, protocol=4)
+        p.fast = fast
+        try:
+            p.dump(obj)
+        except (ValueError, RecursionError):
+            if not fast:
+                raise
+            continue
+        return buf.getvalue()
 
 
 def job_key(fn, args: tuple, kwargs: dict) -> str:
     """The run-store key of a job: sha256 of its function's module and qualified name and of its
-    pickled arguments (a progress flag set to its default: it changes no result)."""
+    pickled arguments (_stable_pickle: a progress flag or a timing changes no key)."""
     h = hashlib.sha256(f"{fn.__module__}:{fn.__qualname__}".encode())
-    h.update(_stable_pickle((tuple(_result_neutral(a) for a in args),
-                             sorted((k, _result_neutral(v)) for k, v in kwargs.items()))))
+    h.update(_stable_pickle((tuple(args), sorted(kwargs.items()))))
     return h.hexdigest()
 
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import sys
 import time
 from dataclasses import asdict, replace
+from pathlib import Path
 
 from .cable import cable_family
 from .control import detuning_finding, detuning_table, reduction_checks, stroke_checks
@@ -73,7 +74,7 @@ def _case_families(label: str, case, runs: dict, metrics: dict, plan: Validation
 
 
 def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool = True, workers: int = 1,
-                   scheduler: str | None = None, run_store=None, resume: bool = False) -> dict:
+                   scheduler: str | None = None, run_store: Path | None = None, resume: bool = False) -> dict:
     """Run both models on the plan's cases and evaluate every check. Returns a dict with
     'checks', 'findings', 'frequencies', 'campbell', 'metrics', 'runs' (results), 'loads'.
 
