@@ -1,6 +1,5 @@
 """`ccatmd validate` and its recording: checks with values and verdicts, the .rrd read back."""
 import json
-import shutil
 import subprocess
 
 import numpy as np
