@@ -27,7 +27,15 @@ def _fmt(v):
     return f"{v:.4g}" if a == 0 or 1e-3 <= a < 1e5 else f"{v:.3e}"
 
 
+def _cell(text) -> str:
+    """A markdown table cell of any string: '|' escaped, line breaks as spaces, '-' when empty."""
+    s = " ".join(str(text or "").split())
+    return s.replace("|", "\\|") if s else "-"
+
+
 def check_table(checks) -> str:
+    """The checks as a markdown table; "tolerance from" is each check's source string as given
+    (validation/checks.py TOLERANCES), escaped for the table and never reworded here."""
     rows = ["| check | value | reference | tolerance | verdict | tolerance from | note |",
             "|---|---|---|---|---|---|---|"]
     for c in checks:
@@ -38,7 +46,7 @@ def check_table(checks) -> str:
         if d.get("indicative"):
             verdict = f"({'pass' if d['passed'] else 'fail'}, indicative)"
         rows.append(f"| `{d['name']}` | {_fmt(d['value'])} {d['unit']} | {_fmt(d['reference'])} | {tol} | "
-                    f"{verdict} | {d.get('source', '')} | {d['note']} |")
+                    f"{verdict} | {_cell(d.get('source'))} | {_cell(d.get('note'))} |")
     return "\n".join(rows)
 
 
@@ -129,7 +137,7 @@ def aero_lines(v: dict) -> list:
 def calibration_table(cals) -> str:
     rows = ["| calibrated quantity | value | target | how |", "|---|---|---|---|"]
     for c in cals:
-        rows.append(f"| `{c['name']}` | {_fmt(c['value'])} {c['unit']} | {_fmt(c['target'])} | {c['how']} |")
+        rows.append(f"| `{c['name']}` | {_fmt(c['value'])} {c['unit']} | {_fmt(c['target'])} | {_cell(c['how'])} |")
     return "\n".join(rows)
 
 
