@@ -175,6 +175,25 @@ def parquet_error(path: Path, runs, loads) -> dict:
     return {"series": n, "max_relative_error": worst}
 
 
+def rotor_deviation_m(v: dict, step: int) -> float:
+    """Largest distance of a left-out beam node from the drawn blade polyline, over every frame
+    of the quick run's multibody rotors (through every step-th node and the tip)."""
+    worst = 0.0
+    for by_model in v["runs"].values():
+        fr = by_model.get("multibody").meta.get("frames") if "multibody" in by_model else None
+        if fr is None:
+            continue
+        bl = np.asarray(fr["blades"], dtype=float)
+        nn = bl.shape[2]
+        kept = np.unique(np.concatenate([np.arange(0, nn, step), [nn - 1]]))
+        for j in sorted(set(range(nn)) - set(kept.tolist())):
+            a, b = bl[:, :, kept[kept < j].max()], bl[:, :, kept[kept > j].min()]
+            d = b - a
+            s = np.clip(np.sum((bl[:, :, j] - a) * d, -1) / np.sum(d * d, -1), 0.0, 1.0)
+            worst = max(worst, float(np.max(np.linalg.norm(bl[:, :, j] - (a + s[..., None] * d), axis=-1))))
+    return worst
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick-pickle", type=Path, required=True, help="validate --quick result (made with --run-quick)")
@@ -193,7 +212,9 @@ def main():
     md = "# Checks\n\n" + check_table(v["checks"])
     res = {"runs": sum(len(m) for m in runs.values()),
            "series": sum(len(recording.result_series("x", r)) for m in runs.values() for r in m.values()) + 5,
-           "samples_per_series": int(loads.t.size)}
+           "samples_per_series": int(loads.t.size),
+           "rotor_node_step": recording.ROTOR_NODE_STEP,
+           "rotor_centre_line_deviation_m": rotor_deviation_m(v, recording.ROTOR_NODE_STEP)}
     with tempfile.TemporaryDirectory() as tmp:
         for name, mod in (("before", baseline_module(a.baseline)), ("after", recording)):
             out = (a.keep / name) if a.keep else Path(tmp) / name

@@ -1,10 +1,28 @@
-"""Rerun recordings (rerun-sdk 0.41, file format tied to the viewer): one .rrd per command.
+"""Rerun recordings (rerun-sdk 0.41, file format tied to the viewer) and the full-resolution
+Parquet table beside them: one <name>.rrd and one <name>.parquet per command.
 
-Every run is logged on one `sim_time` timeline with send_columns (per-sample rr.log is ~50x
-slower), under runs/<label>/<model>/..., at the viewing rate VIEW_RATE_HZ (every k-th sample);
-the full-resolution arrays go to a Parquet file beside the recording (<name>.parquet, one
-column per logged entity plus `sim_time_s`, NaN after a shorter run's end). Both are written
-under a temporary name and renamed; the recording's footer is written by disconnect().
+<name>.rrd: every run on one `sim_time` timeline (send_columns; per-sample rr.log is ~50x
+slower), under runs/<label>/<model>/<group>/<series>, the generalized loads under loads/, the
+multibody rotor in 3D under rotor/<label>, the reports as text. The series are logged at the
+viewing rate VIEW_RATE_HZ (every k-th sample), each value rounded to float32 (Rerun keeps its
+scalars as float64, so the low half of every value is zero and the file's LZ4 compression takes
+it away); where a series holds one value over a stretch (the passive TMD's zero actuator forces,
+the reduced model's constant cable tension) only the stretch's first and last samples are logged:
+the time-series view draws the same line and a latest-at query gives the same value at every
+time. The rotor's blade centre lines go through every ROTOR_NODE_STEP-th node and the tip.
+
+<name>.parquet: every series at full resolution (the models' output step, 0.01 s), one column per
+series named like its entity (runs/<label>/<model>/<group>/<series>, loads/...; the unit is the
+group's suffix: _m, _N, _m_s), NaN after a shorter run's end, and `sim_time_s`, the shared time
+axis [s], once. Time is float64 (exact); the series are float32, rounded to nearest: a relative
+error of at most 2^-24 = 6.0e-8 of each value, 7 significant digits. That is far below what the
+numbers carry: the multibody model's Newton tolerance is 3e-4 relative, and the reduced model's
+0.01 s step is within 0.3 % of the peak of a 0.001 s step (benchmarks/README.md). The checks use
+the in-memory float64 arrays, never the files. Encoding: byte_stream_split and zstd (lossless on
+the float32 values); the schema's `ccatmd` metadata says the same.
+
+Both files are written under a temporary name and renamed (validation/output.py), so a failure
+leaves no partial file; the recording's footer is written by disconnect().
 """
 from __future__ import annotations
 
@@ -17,7 +35,8 @@ import rerun as rr
 from .output import atomic_path
 
 __all__ = ["record_runs", "read_scalars", "SIGNALS", "validation_blueprint", "log_rotor", "ROTOR_ROOT",
-           "rerun_executable", "VIEW_RATE_HZ", "view_step", "write_full_parquet", "result_series"]
+           "rerun_executable", "VIEW_RATE_HZ", "view_step", "view_samples", "write_full_parquet", "result_series",
+           "full_resolution_table", "SERIES_DTYPE", "ROTOR_NODE_STEP", "PARQUET_ZSTD_LEVEL"]
 
 
 def rerun_executable() -> str | None:
@@ -42,6 +61,20 @@ sample with time and row id); at 12.5 Hz it stays under 60 MB."""
 
 ROTOR_RATE_HZ = 5.0
 """Frames per second of the 3D rotor (a turn takes 5 s at 12.1 rpm: 25 frames a turn)."""
+
+ROTOR_NODE_STEP = 3
+"""The 3D blade centre lines go through every 3rd beam node and the tip (9 of the 25 points of
+the default 24-element blade). The polyline leaves out the bent blade's sag between two kept
+nodes: at most 9 cm in the validation's runs (benchmarks/bench_outputs.py measures it), under a
+pixel on a 126 m rotor and 7 % of the drawn line's 1.2 m width, for 57 % fewer 3D bytes (the
+3D rotor was 20 % of the full validation's recording)."""
+
+SERIES_DTYPE = np.float32
+"""Value type of every series in the files (time stays float64); see the module docstring."""
+
+PARQUET_ZSTD_LEVEL = 15
+"""zstd level of the Parquet table: 4 % smaller than level 9 on the full validation's table for
+~20 s more writing (after hours of simulation); higher levels gain nothing more."""
 
 
 def view_step(dt: float, rate_hz: float = VIEW_RATE_HZ) -> int:
@@ -71,10 +104,28 @@ def result_series(base: str, res) -> dict:
     return out
 
 
+def view_samples(t, x, step: int) -> tuple:
+    """(time [s], values) logged for viewing: every step-th sample as SERIES_DTYPE, less the inner
+    samples of each stretch of equal values (its first and last stay: the same line, the same
+    latest-at value at every time)."""
+    t = np.asarray(t)[::step]
+    x = np.asarray(x)[::step].astype(SERIES_DTYPE)
+    if x.size <= 2:
+        return t, x
+    inner = (x[1:-1] == x[:-2]) & (x[1:-1] == x[2:])
+    keep = np.concatenate([[True], ~inner, [True]])
+    return t[keep], x[keep]
+
+
+def _send_series(rec, ent: str, t, x, step: int) -> None:
+    tv, xv = view_samples(t, x, step)
+    rr.send_columns(ent, indexes=[rr.TimeColumn("sim_time", duration=tv)], columns=rr.Scalars.columns(scalars=xv),
+                    recording=rec)
+
+
 def _log_result(rec, base: str, res, step: int) -> None:
-    idx = [rr.TimeColumn("sim_time", duration=res.t[::step])]
     for ent, x in result_series(base, res).items():
-        rr.send_columns(ent, indexes=idx, columns=rr.Scalars.columns(scalars=np.asarray(x)[::step]), recording=rec)
+        _send_series(rec, ent, res.t, x, step)
     rr.log(f"{base}/params", rr.TextDocument(json.dumps({**res.params, "failed": bool(res.failed), "message": res.message,
                                                          **{k: v for k, v in res.meta.items()
                                                             if isinstance(v, (int, float, str, bool))}},
@@ -93,7 +144,8 @@ def log_rotor(rec, base: str, frames: dict) -> None:
     idx = [rr.TimeColumn("sim_time", duration=t)]
     bl = np.asarray(frames["blades"], dtype=np.float32)[::k]
     n, nb, nn, _ = bl.shape
-    strips = [bl[k, i] for k in range(n) for i in range(nb)]
+    nodes = np.unique(np.concatenate([np.arange(0, nn, ROTOR_NODE_STEP), [nn - 1]]))
+    strips = [bl[k, i, nodes] for k in range(n) for i in range(nb)]
     rr.send_columns(f"{base}/blades", indexes=idx,
                     columns=rr.LineStrips3D.columns(strips=strips).partition([nb] * n), recording=rec)
     rr.log(f"{base}/blades", rr.LineStrips3D.from_fields(radii=0.6, colors=[200, 200, 210]), static=True,
@@ -148,27 +200,68 @@ def _loads_series(loads) -> dict:
     return out
 
 
-def write_full_parquet(path, runs: dict, loads=None) -> Path:
-    """The full-resolution series of record_runs in a Parquet table at path (atomically)."""
-    import pandas as pd
+def full_resolution_table(runs: dict, loads=None):
+    """The pyarrow table of write_full_parquet: `sim_time_s` (float64, the longest run's time) and
+    one SERIES_DTYPE column per series, NaN after a shorter run's end."""
+    import pyarrow as pa
     cols, t_max = {}, np.zeros(0)
     for label, by_model in runs.items():
         for model, res in by_model.items():
             if res.t.size > t_max.size:
                 t_max = res.t
-            cols.update({e: (res.t, x) for e, x in result_series(f"runs/{label}/{model}", res).items()})
+            cols.update(result_series(f"runs/{label}/{model}", res))
     if loads is not None:
         if loads.t.size > t_max.size:
             t_max = loads.t
-        cols.update({e: (loads.t, x) for e, x in _loads_series(loads).items()})
-    data = {"sim_time_s": np.asarray(t_max, dtype=float)}
-    for e, (t, x) in cols.items():
-        col = np.full(t_max.size, np.nan)
+        cols.update(_loads_series(loads))
+    data = {"sim_time_s": pa.array(np.asarray(t_max, dtype=np.float64))}
+    for e, x in cols.items():
+        col = np.full(t_max.size, np.nan, dtype=SERIES_DTYPE)
         col[:len(x)] = x
-        data[e] = col
+        data[e] = pa.array(col)
+    about = {"sim_time_s": "shared time axis [s], float64",
+             "series": f"{np.dtype(SERIES_DTYPE).name}, rounded to nearest (relative error <= 2^-24 = 6.0e-8); "
+                       "the unit is the group's suffix (_m, _N, _m_s); NaN after a shorter run's end",
+             "columns": "runs/<case>/<model>/<group>/<series>, loads/<group>/<series>",
+             "encoding": f"byte_stream_split + zstd level {PARQUET_ZSTD_LEVEL}, lossless on the stored values"}
+    return pa.table(data).replace_schema_metadata({"ccatmd": json.dumps(about)})
+
+
+def _write_parquet(tmp, runs: dict, loads) -> None:
+    import pyarrow.parquet as pq
+    pq.write_table(full_resolution_table(runs, loads), tmp, compression="zstd", compression_level=PARQUET_ZSTD_LEVEL,
+                   use_dictionary=False, use_byte_stream_split=True)
+
+
+def write_full_parquet(path, runs: dict, loads=None) -> Path:
+    """The full-resolution series of record_runs in a Parquet table at path (atomically); the
+    module docstring says what it holds and at what precision."""
     with atomic_path(path) as tmp:
-        pd.DataFrame(data).to_parquet(tmp, index=False)
+        _write_parquet(tmp, runs, loads)
     return Path(path)
+
+
+def _write_recording(tmp, runs: dict, loads, markdown, blueprint, application_id, documents, view_rate_hz) -> None:
+    rec = rr.RecordingStream(application_id)
+    rec.save(str(tmp), default_blueprint=blueprint)
+    try:
+        if markdown:
+            rr.log("report", rr.TextDocument(markdown, media_type="text/markdown"), static=True, recording=rec)
+        for ent, md in (documents or {}).items():
+            rr.log(ent, rr.TextDocument(md, media_type="text/markdown"), static=True, recording=rec)
+        if loads is not None:
+            k = view_step(float(loads.t[1] - loads.t[0]), view_rate_hz)
+            for ent, x in _loads_series(loads).items():
+                _send_series(rec, ent, loads.t, x, k)
+        for label, by_model in runs.items():
+            for model, res in by_model.items():
+                k = view_step(float(res.t[1] - res.t[0]), view_rate_hz) if res.t.size > 1 else 1
+                _log_result(rec, f"runs/{label}/{model}", res, k)
+                if model == "multibody" and res.meta.get("frames") is not None:
+                    log_rotor(rec, f"{ROTOR_ROOT}/{label}", res.meta["frames"])
+        rec.flush()
+    finally:
+        rec.disconnect()     # writes the footer, and closes the file also when logging failed
 
 
 def record_runs(path, runs: dict, loads=None, markdown: str | None = None, blueprint=None,
@@ -177,29 +270,14 @@ def record_runs(path, runs: dict, loads=None, markdown: str | None = None, bluep
     """runs: {label: {model_name: SimulationResult}}; loads: optional LoadSet (generalized loads);
     documents: {entity: markdown} (e.g. the frequency comparison). A multibody result with
     meta['frames'] is also drawn in 3D under rotor/<label>. Series are logged at view_rate_hz;
-    with full_parquet the full-resolution ones go to path with the suffix .parquet."""
-    if full_parquet:
-        write_full_parquet(Path(path).with_suffix(".parquet"), runs, loads)
-    rec = rr.RecordingStream(application_id)
-    with atomic_path(path) as tmp:
-        rec.save(str(tmp), default_blueprint=blueprint)
-        if markdown:
-            rr.log("report", rr.TextDocument(markdown, media_type="text/markdown"), static=True, recording=rec)
-        for ent, md in (documents or {}).items():
-            rr.log(ent, rr.TextDocument(md, media_type="text/markdown"), static=True, recording=rec)
-        if loads is not None:
-            k = view_step(float(loads.t[1] - loads.t[0]), view_rate_hz)
-            idx = [rr.TimeColumn("sim_time", duration=loads.t[::k])]
-            for ent, x in _loads_series(loads).items():
-                rr.send_columns(ent, indexes=idx, columns=rr.Scalars.columns(scalars=np.asarray(x)[::k]), recording=rec)
-        for label, by_model in runs.items():
-            for model, res in by_model.items():
-                k = view_step(float(res.t[1] - res.t[0]), view_rate_hz) if res.t.size > 1 else 1
-                _log_result(rec, f"runs/{label}/{model}", res, k)
-                if model == "multibody" and res.meta.get("frames") is not None:
-                    log_rotor(rec, f"{ROTOR_ROOT}/{label}", res.meta["frames"])
-        rec.flush()
-        rec.disconnect()
+    with full_parquet the full-resolution ones go to path with the suffix .parquet. Both files
+    are renamed into place only once both are written: a failure leaves neither."""
+    from contextlib import ExitStack
+    with ExitStack() as stack:
+        if full_parquet:
+            _write_parquet(stack.enter_context(atomic_path(Path(path).with_suffix(".parquet"))), runs, loads)
+        _write_recording(stack.enter_context(atomic_path(path)), runs, loads, markdown, blueprint, application_id,
+                         documents, view_rate_hz)
 
 
 def read_scalars(path) -> dict:
