@@ -17,12 +17,13 @@ group's suffix: _m, _N, _m_s), NaN after a shorter run's end, and `sim_time_s`, 
 axis [s], once. Time is float64 (exact); the series are float32, rounded to nearest: a relative
 error of at most 2^-24 = 6.0e-8 of each value, 7 significant digits. That is far below what the
 numbers carry: the multibody model's Newton tolerance is 3e-4 relative, and the reduced model's
-0.01 s step is within 0.3 % of the peak of a 0.001 s step (benchmarks/README.md). The checks use
+0.01 s step is within 0.4 % of the peak of a 0.001 s step (benchmarks/README.md). The checks use
 the in-memory float64 arrays, never the files. Encoding: byte_stream_split and zstd (lossless on
 the float32 values); the schema's `ccatmd` metadata says the same.
 
-Both files are written under a temporary name and renamed (validation/output.py), so a failure
-leaves no partial file; the recording's footer is written by disconnect().
+Both files are written under temporary names and renamed together once both are complete
+(validation/output.py): a failure leaves neither, nor a partial file. The recording's footer
+is written by disconnect().
 """
 from __future__ import annotations
 
@@ -55,8 +56,10 @@ ROTOR_ROOT = "rotor"
 VIEW_RATE_HZ = 12.5
 """Rate of the series logged to a recording [Hz]: every mode of interest lies below 3 Hz (blade
 flap 0.7, edge 1.1, second flap about 2 Hz, tower 0.3 Hz), under half its Nyquist 6.25 Hz (11
-samples per edgewise period). At 20 Hz the full validation's recording was 71 MB (32 bytes a
-sample with time and row id); at 12.5 Hz it stays under 60 MB."""
+samples per edgewise period). The full validation logs 374 series, 2.8 million rows at this
+rate; a row costs about 14 bytes of row id, time and list offset after LZ4, plus its value, so
+what keeps the recording under 60 MB is float32 values, constant stretches by their two ends and
+the lighter 3D rotor (benchmarks/bench_outputs.py)."""
 
 
 ROTOR_RATE_HZ = 5.0
@@ -66,7 +69,7 @@ ROTOR_NODE_STEP = 3
 """The 3D blade centre lines go through every 3rd beam node and the tip (9 of the 25 points of
 the default 24-element blade). The polyline leaves out the bent blade's sag between two kept
 nodes: at most 9 cm in the validation's runs (benchmarks/bench_outputs.py measures it), under a
-pixel on a 126 m rotor and 7 % of the drawn line's 1.2 m width, for 57 % fewer 3D bytes (the
+pixel with the 126 m rotor filling a 1000-pixel view and 7 % of the drawn line's 1.2 m width, for 57 % fewer 3D bytes (the
 3D rotor was 20 % of the full validation's recording)."""
 
 SERIES_DTYPE = np.float32
