@@ -15,6 +15,15 @@ Both the code before the change (git REV, default below) and the working tree's 
 input; the sizes, write times and the largest precision loss of the new Parquet are printed
 as JSON.
 Run:  python benchmarks/bench_outputs.py --quick-pickle /tmp/quick.pkl [--run-quick] [--keep DIR]
+
+Measured 2026-12-17 (x86_64, 2 cores; 23 runs, 374 series of 60001 samples):
+  before (46b643e): validate.parquet 202.2 MB, validate.rrd 75.9 MB (the full validate's own
+                    files were 202 MB and 76 MB: the rebuilt input is that size);
+  after:            validate.parquet 57.6 MB, validate.rrd 57.8 MB; the Parquet series within
+                    5.96e-8 of the in-memory values (relative), the 3D blades within 9.0 cm.
+The surrogates are slightly harder to compress than real records: the quick run's own 60 s
+series make a 2.7 % smaller Parquet than their surrogates and an equal recording. The real
+`validate --quick` files: 10.09 -> 2.94 MB and 4.51 -> 3.47 MB.
 """
 from __future__ import annotations
 
