@@ -43,5 +43,6 @@ def atomic_path(path):
 
 
 def atomic_write_text(path, text: str) -> None:
+    """Write text to path atomically (atomic_path)."""
     with atomic_path(path) as tmp:
         tmp.write_text(text)

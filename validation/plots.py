@@ -8,7 +8,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 from .output import atomic_path  # noqa: E402
 
-__all__ = ["plot_loads"]
+__all__ = ["plot_loads", "plot_comparison", "plot_spectra", "plot_campbell", "plot_sweep"]
 
 
 def plot_loads(path, t, in_plane, out_of_plane, title: str, window_s: float | None = None) -> None:
@@ -55,6 +55,7 @@ def plot_comparison(path, runs: dict, dof: str, title: str, window_s: float = 10
 
 
 def plot_spectra(path, runs: dict, dof: str, title: str) -> None:
+    """One panel per case with both models: the Hann-windowed amplitude spectrum of `dof` to 2 Hz."""
     import numpy as np
     labels = [k for k in runs if "multibody" in runs[k] and "reduced" in runs[k]]
     if not labels:
@@ -82,6 +83,7 @@ def plot_spectra(path, runs: dict, dof: str, title: str) -> None:
 
 
 def plot_campbell(path, campbell: dict) -> None:
+    """Blade and tower frequencies against rotor speed, both models, with the 1P, 3P, 6P lines."""
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     names = {"blade_in_plane_hz": "blade in-plane", "blade_out_of_plane_hz": "blade out-of-plane",
              "tower_side_side_hz": "tower side-side", "tower_fore_aft_hz": "tower fore-aft"}
