@@ -1,6 +1,6 @@
 """Benchmark: 600 s of turbulent loads for three blades at dt = 0.01 s, turbulence included.
 
-Goal (loads issue): <= 2 s. Also how the cost grows with duration and turbulence grid size.
+Goal: <= 2 s. Also how the cost grows with duration and turbulence grid size.
 Run:  python benchmarks/bench_loads.py [--repeats N] [--scaling]
 """
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Benchmark: 600 s of the full multibody CCATMD model (12 m/s, TI 10 %, 200 kN steel cables,
-aero loads at the blade nodes and the stroke-aware LQR in the loop; the issue-5 case).
+aero loads at the blade nodes and the stroke-aware LQR in the loop; the harness's benchmark case).
 
-Issue 13's goal: >= 3x faster than the code of 2026-12-16 (commit 9664acd), same machine, same
+The multibody speed goal: >= 3x faster than the code of 2026-12-16 (commit 9664acd), same machine, same
 minute, with the fidelity unchanged (in-plane tip correlation >= 0.999, std within 0.5 %).
 Each configuration runs in its own fresh process, one after the other:
 - today_commit: the code of 9664acd itself, checked out into a temporary git worktree (--baseline-commit);

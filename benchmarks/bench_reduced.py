@@ -1,6 +1,6 @@
 """Benchmark: a 600 s CCATMD run of the reduced model (12 DOF, nonlinear cable, LQR gain, dt = 0.01 s).
 
-Goal (issue: foundation): <= 50 ms on this 2-core machine. Baseline in the same process: plain
+Goal: <= 50 ms on this 2-core machine. Baseline in the same process: plain
 scipy solve_ivp (RK45, default tolerances) on the same equations, for the ratio.
 Run:  python benchmarks/bench_reduced.py [--repeats N] [--no-baseline]
 """

@@ -1,4 +1,5 @@
-"""The multibody solver step against fidelity (issue 13): one case at 0.01, 0.02 and 0.03 s.
+"""The multibody solver step against fidelity: one case at 0.01, 0.02 and 0.03 s (the fidelity goal:
+in-plane tip correlation >= 0.999, std within 0.5 %).
 
     python benchmarks/bench_solver_step.py [--device tmd] [--duration 120] [--json F]
 

@@ -1,6 +1,6 @@
 """Benchmark: a reduced-model sweep on Dask, 2 local workers vs 1 (same process, same cases).
 
-Goal (sweeps issue): speed-up >= 1.8x on this 2-core machine. The cases: tension 0..250 kN x
+Goal: speed-up >= 1.8x on this 2-core machine. The cases: tension 0..250 kN x
 N seeds, 600 s each (loads, stroke-aware LQR design and the run on the worker). Each timing is a
 fresh store (nothing reused) and includes starting the LocalCluster.
 Run:  python benchmarks/bench_sweep.py [--seeds 4] [--repeats 2]

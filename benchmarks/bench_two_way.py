@@ -1,4 +1,4 @@
-"""Benchmark: two-way aerodynamics (issue 12) against one-way, 600 s of the CCATMD case (12 m/s,
+"""Benchmark: two-way aerodynamics against one-way, 600 s of the CCATMD case (12 m/s,
 TI 10 %, 200 kN consistent cable, stroke-aware LQR), same process, same minutes.
 
 Goals: reduced model two-way <= 3x its one-way time, multibody <= 1.3x.
