@@ -12,15 +12,13 @@ import re
 import subprocess
 from pathlib import Path
 
-from validation.known_failures import KNOWN_FAILURES
+from validation.known_failures import KNOWN_CHECK_COUNTS, KNOWN_FAILURES
 
 ROOT = Path(__file__).resolve().parents[1]
 README = ROOT / "README.md"
 VERDICT = ROOT / "docs" / "verdict.md"
 
-FULL_PLAN_CHECKS = 113
-"""Checks in the full validation plan (`ccatmd validate`, 600 s, seed 1), as counted by the full
-run that validation/known_failures.py's "full" list was taken from; the code does not state it."""
+FULL_PLAN_CHECKS = KNOWN_CHECK_COUNTS["full"]
 
 # spelled in pieces so that this file does not match itself
 _OUTSIDE = ("MODEL" + ".md", "CLI" + ".md", "../" + "shared", "shared/" + "spec")

@@ -63,17 +63,17 @@ def test_recording_holds_the_simulated_arrays_and_the_layout(short_validation, t
         for model, res in v["runs"][lab].items():
             t, x = sc[f"/runs/{lab}/{model}/tip_in_plane_m/q1_in"]
             np.testing.assert_allclose(t, res.t[::k], atol=1e-9)
-            np.testing.assert_array_equal(x, res.dof("q1_in")[::k])
+            np.testing.assert_array_equal(x, res.dof("q1_in")[::k].astype(np.float32))
             n = res.t.size
-            np.testing.assert_array_equal(full[f"runs/{lab}/{model}/tip_in_plane_m/q1_in"].to_numpy()[:n], res.dof("q1_in"))
+            np.testing.assert_array_equal(full[f"runs/{lab}/{model}/tip_in_plane_m/q1_in"].to_numpy()[:n], res.dof("q1_in").astype(np.float32))
             if "d1" in res.dof_names:
-                np.testing.assert_array_equal(sc[f"/runs/{lab}/{model}/damper_stroke_m/d1"][1], res.dof("d1")[::k])
-                np.testing.assert_array_equal(full[f"runs/{lab}/{model}/damper_stroke_m/d1"].to_numpy()[:n], res.dof("d1"))
+                np.testing.assert_array_equal(sc[f"/runs/{lab}/{model}/damper_stroke_m/d1"][1], res.dof("d1")[::k].astype(np.float32))
+                np.testing.assert_array_equal(full[f"runs/{lab}/{model}/damper_stroke_m/d1"].to_numpy()[:n], res.dof("d1").astype(np.float32))
             if res.u.size:
-                np.testing.assert_array_equal(sc[f"/runs/{lab}/{model}/actuator_force_N/ua1"][1], res.u[0][::k])
-                np.testing.assert_array_equal(full[f"runs/{lab}/{model}/actuator_force_N/ua1"].to_numpy()[:n], res.u[0])
+                np.testing.assert_array_equal(sc[f"/runs/{lab}/{model}/actuator_force_N/ua1"][1], res.u[0][::k].astype(np.float32))
+                np.testing.assert_array_equal(full[f"runs/{lab}/{model}/actuator_force_N/ua1"].to_numpy()[:n], res.u[0].astype(np.float32))
     t, T = sc["/runs/ccatmd200/multibody/cable_tension_N/blade1"]
-    np.testing.assert_array_equal(T, v["runs"]["ccatmd200"]["multibody"].cable_tension[0][::k])
+    np.testing.assert_array_equal(T, v["runs"]["ccatmd200"]["multibody"].cable_tension[0][::k].astype(np.float32))
     np.testing.assert_array_equal(full["sim_time_s"].to_numpy()[:v["runs"]["none"]["multibody"].t.size],
                                   v["runs"]["none"]["multibody"].t)
     from rerun.chunk import RrdReader
@@ -185,7 +185,8 @@ def test_full_validation_600_s(nrel):
     assert "frequency_gap_vs_bandwidth" in names and "cable.ccatmd200.which_reduced_cable_model" in names
     # the verdict is pinned: which checks fail, by name (validation/known_failures.py); a change of
     # any verdict fails here and has to be looked at
-    from validation.known_failures import KNOWN_FAILURES
+    from validation.known_failures import KNOWN_CHECK_COUNTS, KNOWN_FAILURES
+    assert len(v["checks"]) == KNOWN_CHECK_COUNTS["full"]
     failing = {c.name for c in v["checks"] if not c.passed}
     assert failing == set(KNOWN_FAILURES["full"]), (sorted(failing - set(KNOWN_FAILURES["full"])),
                                                     sorted(set(KNOWN_FAILURES["full"]) - failing))

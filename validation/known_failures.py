@@ -99,8 +99,12 @@ KNOWN_FAILURES = {
         "frequency.ffrf_vs_ge.parked.blade_out_of_plane": _FFRF_FLAP,
     },
     # the IEA 15 MW (`--turbine iea15mw`), quick plan, on the fast tier's 20 s records
-    # (tests/test_any_turbine.py) and on 60 s (2026-12-17): the same single failure
+    # (tests/test_iea15mw_commands.py) and on 60 s (2026-12-17): the same single failure
     "iea15mw-quick": {
         "damping.two_way.multibody.edge": _EDGE_DAMPING_IEA,
     },
 }
+
+KNOWN_CHECK_COUNTS = {"full": 113}
+"""How many checks the full plan (600 s, seed 1, NREL 5 MW) evaluates: with KNOWN_FAILURES["full"]
+the verdict's "72 of 113 checks pass"; the slow full-validation test pins both."""

@@ -35,7 +35,7 @@ def _cell(text) -> str:
 
 def check_table(checks) -> str:
     """The checks as a markdown table; "tolerance from" is each check's source string as given
-    (validation/checks.py TOLERANCES), escaped for the table and never reworded here."""
+    (validation/checks/tolerances.py TOLERANCES), escaped for the table and never reworded here."""
     rows = ["| check | value | reference | tolerance | verdict | tolerance from | note |",
             "|---|---|---|---|---|---|---|"]
     for c in checks:
@@ -163,7 +163,7 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
     out += ["## Findings", ""]
     for f in v["findings"]:
         out.append(f"- **{f['name']}**: {f['text']}")
-    out += ["", "## Checks", "", "Each tolerance has its reason in `validation/checks.py` (TOLERANCES).", "",
+    out += ["", "## Checks", "", "Each tolerance has its reason and source in `validation/checks/tolerances.py` (TOLERANCES).", "",
             check_table(v["checks"]), "", "## Calibrations (hold by construction, not checks)", "",
             calibration_table(v.get("calibrations", [])), "", *detuning_lines(v.get("detuning")),
             *multiblade_lines(v.get("campbell")), "## Frequencies (Hz)", "",
