@@ -83,11 +83,12 @@ def sweep_cases(params: dict, seeds: int, models, base: dict) -> list[dict]:
                 specs.append(dict(options=opts, model=model, turbine=base.get("turbine"),
                                   mode_shapes=base.get("mode_shapes", "paper"),
                                   swept={n: v for n, v in zip(names, combo)}))
-    # the uncontrolled baseline of each (wind, ti, seed, rpm, duration, model)
+    # the uncontrolled baseline of each (wind, ti, seed, rpm, duration, model), on the same loads
+    # (shear, time step)
     seen = set()
     for s in list(specs):
         o = s["options"]
-        b = {k: o.get(k) for k in ("wind_m_s", "ti", "seed", "rpm", "duration_s")}
+        b = {k: o.get(k) for k in ("wind_m_s", "ti", "seed", "rpm", "duration_s", "dt_s", "shear_exponent")}
         tag = (json.dumps(b, sort_keys=True), s["model"])
         if tag in seen:
             continue
