@@ -178,6 +178,15 @@ def test_stability_cli(capsys):
     assert json.loads(capsys.readouterr().out)["stable"] is True
 
 
+def test_den_hartog_tuning_through_the_cli(capsys):
+    # --tuning den-hartog: the frequency ratio 1 / (1 + mu) of Luft's 1 (paper Eq. 51), the same damper mass
+    k = {}
+    for tuning in ("paper", "den-hartog"):
+        assert main(["stability", "--device", "tmd", "--tuning", tuning, "--mass-ratio", "0.03", "--json"]) == 0
+        k[tuning] = json.loads(capsys.readouterr().out)["blade_damper_stiffness_N_m"]
+    assert k["den-hartog"] / k["paper"] == pytest.approx(1 / 1.03**2, rel=1e-12)
+
+
 def test_simulate_cli_json_and_recording(tmp_path, capsys):
     from validation.recording import read_scalars
     rrd = tmp_path / "run.rrd"

@@ -78,13 +78,6 @@ def test_floquet_of_a_time_invariant_rotor_equals_its_eigenvalues(nrel):
         assert np.min(np.abs(expected - m)) < 1e-10
 
 
-def test_bad_rpm_exits_2(capsys):
-    assert main(["frequencies", "--rpm", "-1", "--json"]) == 2
-    err = capsys.readouterr().err
-    assert "--rpm" in err and "[0, 20]" in err
-    assert main(["frequencies", "--model", "nonsense"]) == 2
-
-
 def test_matrices_cli(capsys):
     assert main(["matrices", "--device", "ccatmd", "--time", "1.5", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -94,7 +87,6 @@ def test_matrices_cli(capsys):
     assert main(["matrices", "--device", "none", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert len(out["dofs"]) == 8 and np.array(out["K"]).shape == (8, 8)
-    assert main(["matrices", "--device", "laser"]) == 2
 
 
 def test_floquet_multipliers_converge_under_step_refinement(nrel):

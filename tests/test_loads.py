@@ -88,18 +88,15 @@ def test_bem_cli(capsys):
     assert {"power_W", "thrust_N", "cp", "ct"} <= set(out)
 
 
-@pytest.mark.parametrize("argv,needle", [
-    (["loads", "--wind", "0"], "wind"),
-    (["loads", "--wind", "-3"], "wind"),
-    (["loads", "--wind", "30"], "cut-out"),
-    (["loads", "--wind", "12", "--ti", "-0.1"], "ti"),
-    (["loads", "--wind", "12", "--ti", "1.5"], "ti"),
-    (["loads", "--wind", "12", "--duration", "0"], "duration"),
-    (["bem", "--wind", "-1"], "--wind"),
-])
-def test_bad_load_input_exits_2_and_names_the_field(argv, needle, capsys):
-    assert main(argv) == 2
-    assert needle in capsys.readouterr().err
+def test_bem_cli_defaults_are_the_loads(capsys):
+    # as every command that makes loads: the steady pitch schedule (NREL report Table 7-1: 3.83 deg
+    # at 12 m/s) and the 0.2 power-law shear, averaged over 8 azimuth sectors
+    assert main(["bem", "--wind", "12", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["pitch_deg"] == pytest.approx(3.83) and out["shear_exponent"] == 0.2 and out["n_sector"] == 8
+    assert main(["bem", "--wind", "12", "--shear", "0", "--json"]) == 0        # uniform wind: one sector
+    uniform = json.loads(capsys.readouterr().out)
+    assert uniform["n_sector"] == 1 and "hub_height_m" not in uniform
 
 
 def test_bad_bts_exits_2(tmp_path, capsys):

@@ -42,34 +42,67 @@ BAD_CLI = [
     (["simulate", "--force-limit", "0"], "--force-limit"),
     (["simulate", "--dt", "0.1", "--duration", "10"], "--dt"),
     (["simulate", "--device", "tmd", "--tmd-frequency", "1P", "--duration", "10"], "--allow-unstable"),
+    (["simulate", "--tmd-frequency", "fast"], "--tmd-frequency"),
     (["simulate", "--device", "bogus"], "device"),
     (["simulate", "--model", "bogus"], "model"),
     (["simulate", "--pitch", "100"], "pitch"),
+    (["simulate", "--shear", "1.5"], "--shear"),
+    (["simulate", "--reduced-cable", "rope"], "--reduced-cable"),
+    (["simulate", "--tuning", "den_hartog"], "--tuning"),            # the CLI spells choices with hyphens
     (["simulate", "--turbine", "/nonexistent/deck.dat"], "/nonexistent"),
     (["simulate", "--rrd", "/nonexistent/dir/run.rrd", "--duration", "10"], "/nonexistent/dir"),
+    (["simulate", "--cable", "paper"], "--cable"),                   # the reduced cable is --reduced-cable
+    (["simulate", "--dur", "10"], "--dur"),                          # options are spelt out in full
     (["frequencies", "--rpm", "30"], "--rpm"),
+    (["frequencies", "--rpm", "-1"], "[0, 20]"),
+    (["frequencies", "--model", "nonsense"], "--model"),
+    (["frequencies", "--multibody-cable", "steel"], "--multibody-cable"),   # no devices, no cable
     (["loads", "--wind", "-3", "--duration", "10"], "wind"),
+    (["loads", "--wind", "0", "--duration", "10"], "wind"),
+    (["loads", "--wind", "30", "--duration", "10"], "cut-out"),
+    (["loads", "--wind", "12", "--ti", "1.5", "--duration", "10"], "ti"),
+    (["loads", "--wind", "12", "--duration", "0"], "duration"),
+    (["loads", "--wind", "12", "--shear", "-0.1", "--duration", "10"], "--shear"),
     (["sweep", "--param", "tension=-5"], "tension"),
     (["sweep", "--param", "colour=red"], "colour"),
     (["sweep", "--param", "tension=1e5", "--seeds", "1", "--duration", "10", "--scheduler", "nonsense://x"], "--scheduler"),
+    (["sweep", "--param", "tension=1e5", "--model", "both"], "--model"),
+    (["sweep", "--param", "tension=1e5", "--shear", "2"], "--shear"),
+    (["sweep", "--param", "tension=1e5", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], "--scheduler"),
+    (["sweep", "--param", "tension=1e5", "--beamdyn", "none"], "--beamdyn"),
     (["paper", "--seeds", "0", "--out", "p"], "--seeds"),
+    (["paper", "--pitch", "steep", "--out", "p"], "--pitch"),
+    (["paper", "--shear", "2", "--out", "p"], "--shear"),
+    (["paper", "--rpm", "10", "--out", "p"], "--rpm"),                 # the paper's cases are at 12.1 rpm
     (["validate", "--duration", "-5", "--out", "v"], "--duration"),
+    (["validate", "--shear", "2", "--out", "v"], "--shear"),
+    (["validate", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1", "--out", "v"], "--scheduler"),
     (["bem", "--wind", "-1"], "wind"),
     (["bem", "--wind", "10", "--shear", "1.5"], "--shear"),
     (["bem", "--wind", "10", "--shear", "0.2", "--sectors", "1"], "--sectors"),
+    (["bem", "--wind", "10", "--pitch", "95"], "--pitch"),
+    (["bem", "--wind", "10", "--mode-shapes", "paper"], "--mode-shapes"),   # the BEM has no structural blade
+    (["bem", "--wind", "10", "--beamdyn", "none"], "--beamdyn"),
     (["matrices", "--time", "-1"], "--time"),
+    (["matrices", "--device", "laser"], "--device"),
+    (["matrices", "--reduced-cable", "rope"], "--reduced-cable"),
+    (["stability", "--weights", "paper"], "--weights"),               # a linear analysis: the paper's weights
+    (["stability", "--stroke-limit", "1"], "--stroke-limit"),
     (["simulate", "--seed", "-1"], "--seed"),
     (["loads", "--wind", "12", "--seed", "-1", "--duration", "10"], "--seed"),
     (["validate", "--quick", "--out", "/proc/x"], "/proc/x"),
-    (["simulate", "--model", "multibody", "--elements", "0"], "--elements"),
-    (["simulate", "--model", "multibody", "--elements", "1"], "--elements"),
-    (["simulate", "--model", "multibody", "--elements", "100000"], "--elements"),
+    (["simulate", "--model", "multibody", "--multibody-elements", "0"], "--multibody-elements"),
+    (["simulate", "--model", "multibody", "--multibody-elements", "1"], "--multibody-elements"),
+    (["simulate", "--model", "multibody", "--multibody-elements", "100000"], "--multibody-elements"),
+    (["simulate", "--model", "multibody", "--multibody-cable", "constant_tension"], "--multibody-cable"),
+    (["simulate", "--model", "multibody", "--multibody-sections", "beam"], "--multibody-sections"),
     (["validate", "--workers", "0", "--out", "v"], "--workers"),
     (["paper", "--seeds", "2", "--multibody-seeds", "3", "--out", "p"], "--multibody-seeds"),
-    (["simulate", "--model", "multibody", "--blade", "xyz"], "--blade"),
-    (["validate", "--quick", "--blade", "ffrf", "--out", "v"], "--blade"),
-    (["paper", "--seeds", "1", "--blade", "ffrf", "--out", "p"], "--blade"),
-    (["simulate", "--model", "multibody", "--blade", "ffrf", "--aero", "two-way", "--duration", "10"], "two-way"),
+    (["simulate", "--model", "multibody", "--multibody-blade", "xyz"], "--multibody-blade"),
+    # validate and paper run the geometrically exact blade as the multibody reference
+    (["validate", "--quick", "--multibody-blade", "ffrf", "--out", "v"], "--multibody-blade"),
+    (["paper", "--seeds", "1", "--multibody-blade", "ffrf", "--out", "p"], "--multibody-blade"),
+    (["simulate", "--model", "multibody", "--multibody-blade", "ffrf", "--aero", "two-way", "--duration", "10"], "two-way"),
 ]
 
 
@@ -216,7 +249,7 @@ def test_no_pickle_eval_or_open_listeners_in_the_package():
         src = f.read_text()
         assert not re.search(r"\bimport pickle\b|\bpickle\.load|\beval\(|\bexec\(", src), f
         assert "0.0.0.0" not in src, f
-    cli = (ROOT / "validation" / "cli.py").read_text()
+    cli = (ROOT / "validation" / "cli" / "view.py").read_text()
     assert '"--bind", "127.0.0.1"' in cli                      # the web viewer
     # the local Dask cluster (sweep, validate, paper share validation/parallel.py) listens on loopback only
     from validation.parallel import local_client
@@ -287,18 +320,17 @@ def test_sigterm_outside_a_multibody_run_says_so(monkeypatch, capsys):
     """A SIGTERM while the loads or the design are computed (not in a multibody step): exit 143
     with the message, not a silent exit (on a slow machine the subprocess test above can signal
     before the solver starts)."""
-    import os
     import turbine.errors as errors
-    import validation.cli as cli
+    import turbine.loads
 
-    def slow_loads(args):
+    def slow_loads(*args, **kwargs):
         os.kill(os.getpid(), signal.SIGTERM)
         time.sleep(5.0)
         raise AssertionError("the signal did not stop the command")
-    monkeypatch.setattr(cli, "_cmd_loads", slow_loads)
+    monkeypatch.setattr(turbine.loads, "make_loads", slow_loads)
     previous = signal.getsignal(signal.SIGTERM)
     try:
-        assert cli.main(["loads", "--duration", "10"]) == 128 + signal.SIGTERM
+        assert main(["loads", "--wind", "12", "--duration", "10"]) == 128 + signal.SIGTERM
     finally:
         signal.signal(signal.SIGTERM, previous)
         errors._INTERRUPT["signal"] = None

@@ -11,7 +11,6 @@ import numpy as np
 import pytest
 
 from turbine.fatigue import damage_equivalent_load
-from validation.cli import main
 from validation.sweep import parse_params, sweep_cases
 
 CCATMD = [sys.executable, "-m", "validation.cli"]
@@ -32,10 +31,13 @@ def test_cases_are_the_cartesian_product_plus_baselines():
     assert len({s["key"] for s in specs}) == len(specs)
 
 
-def test_bad_param_exits_2(capsys):
-    assert main(["sweep", "--param", "tension=-5"]) == 2
-    assert "tension" in capsys.readouterr().err
-    assert main(["sweep", "--param", "colour=red"]) == 2
+def test_the_baseline_of_a_case_runs_on_the_same_loads():
+    # the uncontrolled run a reduction is taken against: the same wind, shear and time step
+    base = {"options": {"duration_s": 10, "shear_exponent": 0.1, "dt_s": 0.005, "cable": "consistent"}}
+    specs = sweep_cases(parse_params(["tension=1e5"]), 1, ["reduced"], base)
+    b = next(s for s in specs if s.get("baseline"))
+    assert b["options"]["device"] == "none"
+    assert b["options"]["shear_exponent"] == 0.1 and b["options"]["dt_s"] == 0.005 and b["options"]["duration_s"] == 10
 
 
 def _cases(out):

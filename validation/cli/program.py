@@ -20,7 +20,7 @@ from turbine.errors import Interrupted, ModelInputError, SolverError, interrupt_
 from . import bem, frequencies, loads, matrices, paper, simulate, stability, sweep, validate, view
 from .exit_codes import EXIT_BAD_INPUT, EXIT_CODES_HELP, EXIT_INTERRUPTED, EXIT_SOLVER_FAILED
 
-__all__ = ["SUBCOMMANDS", "build_parser", "main"]
+__all__ = ["SUBCOMMANDS", "build_parser", "subcommand_parsers", "arguments", "main"]
 
 SUBCOMMANDS = (frequencies, matrices, bem, loads, simulate, stability, validate, paper, sweep, view)
 """Each module: add_parser(subparsers), which sets the defaults run (args -> (exit status, output))
@@ -46,6 +46,18 @@ def build_parser() -> argparse.ArgumentParser:
     for module in SUBCOMMANDS:
         module.add_parser(sub)
     return p
+
+
+def subcommand_parsers(parser: argparse.ArgumentParser | None = None) -> dict[str, argparse.ArgumentParser]:
+    """The parser of each subcommand, by name."""
+    parser = parser or build_parser()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    return dict(sub.choices)
+
+
+def arguments(parser: argparse.ArgumentParser) -> list[argparse.Action]:
+    """The options and positional arguments of a (sub)command parser, without --help."""
+    return [a for a in parser._actions if not isinstance(a, argparse._HelpAction)]
 
 
 def _jsonable(o):
