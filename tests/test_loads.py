@@ -49,7 +49,7 @@ def test_gravity_loads_sum_to_zero_on_the_nacelle(nrel):
 
 
 def test_magnitudes_consistent_with_paper_fig8_at_zero_pitch(nrel):
-    # MODEL.md §7: Fig. 8 shows out-of-plane about 1.0-1.45e5 N, in-plane about 1.5-4.5e4 N.
+    # docs/model.md §7: Fig. 8 shows out-of-plane about 1.0-1.45e5 N, in-plane about 1.5-4.5e4 N.
     # At zero pitch (the paper's fixed-pitch case) our 600 s history spans the same range;
     # with Table 7-1's 3.83 deg the out-of-plane load is a third lower.
     L = make_loads(nrel, 12.0, 0.10, seed=2, pitch_deg=0.0)
