@@ -160,7 +160,8 @@ def add_damper_tuning(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("blade dampers")
     g.add_argument("--tuning", default="paper", choices=tuple(TUNINGS),
                    help="damper tuning: paper (default; Luft at 6.67 rad/s, the paper's blade), own (Luft at this "
-                        "model's own rotating in-plane frequency, rotation-corrected), den-hartog, h2")
+                        "model's own rotating in-plane frequency, rotation-corrected), den-hartog (equal peaks: ratio "
+                        "1/(1 + mu)), h2 (least H2 norm of the in-plane tip under white-noise forces)")
     g.add_argument("--rotation-corrected", action="store_true",
                    help="add m Omega^2 to the blade damper stiffness (tuning in the rotating frame)")
     g.add_argument("--tmd-frequency", default=None, metavar="HZ|1P",
@@ -176,7 +177,7 @@ def add_control(p: argparse.ArgumentParser, *, limits: bool = True) -> None:
     time-domain run enforces (a linear analysis has no use for them)."""
     g = p.add_argument_group("control")
     g.add_argument("--design", default="frozen", choices=("frozen", "averaged"),
-                   help="LQR design model: frozen (default; the system at t = 0) or averaged over a rotor turn")
+                   help="LQR design model: frozen (default; the system at t = 0) or averaged over one rotor revolution")
     if limits:
         g.add_argument("--weights", default="stroke-aware", choices=("stroke-aware", "paper"),
                        help="LQR weights: stroke-aware (default; damper weights raised until strokes fit) or the "
