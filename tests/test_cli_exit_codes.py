@@ -49,7 +49,7 @@ def test_a_diverging_run_exits_3_and_still_reports(capsys):
 
 
 def test_a_failed_sweep_case_exits_1(tmp_path, capsys):
-    # a stroke limit of 5 m does not fit in the chord at 0.75 L (about 2.5 m): that case fails, the others run
+    # a stroke limit of 5 m does not fit in the chord at 0.75 L (2.83 m, AeroDyn): that case fails, the others run
     out = tmp_path / "sw"
     assert main(["sweep", "--param", "stroke_limit=5", "--seeds", "1", "--duration", "10", "--workers", "1",
                  "--out", str(out), "--json"]) == 1
