@@ -9,7 +9,7 @@ Each configuration runs in its own fresh process, one after the other:
   numerical Jacobian, a 0.01 s step, Newton 1e-4 / 0.1): the fidelity reference (same physics);
 - new: this code's defaults (fast build, declared zero Jacobian, 0.02 s step, Newton 3e-4 / 0.3);
 - new_checked: the defaults in the checked build, for Exudyn's timers (the fast build has none);
-- new_ffrf: the defaults with the floating-frame blade (--blade ffrf), fast build;
+- new_ffrf: the defaults with the floating-frame blade (--multibody-blade ffrf), fast build;
 - second_round (--second-round): the defaults of 2026-12-16 evening (the elements' dashpots as
   numerically differentiated connectors), fast build: what the damping matrix gives.
 Run:  python benchmarks/bench_multibody.py [--duration S] [--json FILE] [--skip-commit] [--device ccatmd|tmd|none]

@@ -1,4 +1,4 @@
-"""The floating-frame blade (`--blade ffrf`): each blade an Exudyn ObjectFFRFreducedOrder whose
+"""The floating-frame blade (`--multibody-blade ffrf`): each blade an Exudyn ObjectFFRFreducedOrder whose
 floating frame is the hub's rigid-body node, its elastic motion a few modes of the condensed
 finite-element blade (blade_fe.py) in that frame.
 

@@ -158,8 +158,8 @@ def test_the_cli_keeps_one_blade_for_both_models(capsys):
     from validation.cli import main
     bd = str(IEA_BEAMDYN)
     assert main(["frequencies", "--turbine", "iea15mw", "--beamdyn", bd, "--model", "multibody",
-                 "--sections", "report", "--json"]) == 2
-    assert "--sections" in capsys.readouterr().err
+                 "--multibody-sections", "report", "--json"]) == 2
+    assert "--multibody-sections" in capsys.readouterr().err
     assert main(["frequencies", "--turbine", "iea15mw", "--beamdyn", "none", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["models"]["reduced"]["blade"]["sections"] == "elastodyn"
     assert main(["frequencies", "--turbine", "iea15mw", "--beamdyn", bd, "--json"]) == 0

@@ -1,4 +1,4 @@
-"""The floating-frame blade (multibody_model/blade_fe.py, ffrf.py; `--blade ffrf`) against
+"""The floating-frame blade (multibody_model/blade_fe.py, ffrf.py; `--multibody-blade ffrf`) against
 numbers from outside it: the uniform cantilever's closed form, an independent rotating beam FE
 (tests/beam_fe.py) with and without a point mass, and the geometrically exact blade it must
 reproduce (frequencies, free decays with the cable)."""

@@ -29,7 +29,11 @@ from .constants import (GRAVITY_M_S2, NREL_CUT_IN_WIND_M_S, NREL_CUT_OUT_WIND_M_
 from .errors import ModelInputError, check_range
 from .turbulence import WindField, rotational_sample, synthesize_field
 
-__all__ = ["LoadSet", "steady_pitch_deg", "make_loads", "generalized_loads", "with_pulse", "gravity_generalized", "aero_for"]
+__all__ = ["DEFAULT_SHEAR_EXPONENT", "LoadSet", "steady_pitch_deg", "make_loads", "generalized_loads", "with_pulse", "gravity_generalized", "aero_for"]
+
+DEFAULT_SHEAR_EXPONENT = 0.2
+"""Power-law exponent of the mean wind profile about the hub height: IEC 61400-1's normal wind
+profile (alpha = 0.2), the paper's loads' shear."""
 
 
 def steady_pitch_deg(wind_m_s: float, turbine=None) -> float:
@@ -144,7 +148,7 @@ def with_pulse(turbine, loads: LoadSet, direction: str, p_n_m: float, duration_s
 
 def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float = 600.0,
                dt_s: float = 0.01, rpm: float = 12.1, pitch_deg: float | None = None,
-               field_: WindField | None = None, n_grid: int = 11, shear_exponent: float = 0.2,
+               field_: WindField | None = None, n_grid: int = 11, shear_exponent: float = DEFAULT_SHEAR_EXPONENT,
                allow_beyond_cut_out: bool = False, azimuth0_rad: float = 0.0,
                min_wind_m_s: float | None = None) -> LoadSet:
     """Turbulent loads on the time grid 0, dt, ..., duration (or from a given wind field).

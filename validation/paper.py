@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from turbine.constants import NREL_CUT_IN_WIND_M_S
+from turbine.loads import DEFAULT_SHEAR_EXPONENT
 
 from .paper_results import PAPER_CASES, PAPER_RESULTS
 
@@ -59,7 +60,8 @@ def case_metrics(s: dict, none: dict, tmd: dict | None, atmd: dict | None) -> di
 
 def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = True, pitch_deg: float | None = 0.0,
               mb_options=None, verbose: bool = True, multibody_seeds: int = 1, workers: int = 1,
-              scheduler: str | None = None, run_store: Path | None = None, resume: bool = False) -> dict:
+              scheduler: str | None = None, run_store: Path | None = None, resume: bool = False,
+              shear_exponent: float = DEFAULT_SHEAR_EXPONENT) -> dict:
     """The paper's cases on `seeds` seeds (reduced model, both cable models) and on the first
     `multibody_seeds` of them in the multibody model (independent runs: in parallel on
     `workers` local processes or on the Dask scheduler at `scheduler`; with a run_store each
@@ -87,14 +89,14 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
             log(f"loads {wind:g} m/s TI {ti:g} seed {seed}")
             # TI 30 %: the Gaussian field dips below zero at a few stations (PAPER_MIN_WIND_M_S)
             loads_by[(wind, seed)] = make_loads(turbine, wind, ti, seed, duration_s, 0.01, 12.1, pitch_deg,
-                                                min_wind_m_s=PAPER_MIN_WIND_M_S)
+                                                shear_exponent=shear_exponent, min_wind_m_s=PAPER_MIN_WIND_M_S)
             clipped[(wind, seed)] = loads_by[(wind, seed)].meta["clipped_fraction"]
         for label, dev, tension, wind, ti in PAPER_CASES:
             o = RunOptions(device=dev, tension_n=tension or 100e3, wind_m_s=wind, ti=ti, seed=seed,
-                           duration_s=duration_s, pitch_deg=pitch_deg, cable="paper")
+                           duration_s=duration_s, pitch_deg=pitch_deg, cable="paper", shear_exponent=shear_exponent)
             if (wind, seed) not in design_by:
                 design_by[(wind, seed)] = make_loads(turbine, wind, ti, o.design_seed_used, duration_s, 0.01, 12.1,
-                                                     pitch_deg, min_wind_m_s=PAPER_MIN_WIND_M_S)
+                                                     pitch_deg, shear_exponent=shear_exponent, min_wind_m_s=PAPER_MIN_WIND_M_S)
             case, _, info = build_case(turbine, o, loads=loads_by[(wind, seed)], design_loads=design_by[(wind, seed)])
             cables = ("paper", "consistent") if dev == "ccatmd" else ("paper",)
             for cab in cables:

@@ -16,7 +16,7 @@ from turbine.constants import (PAPER_DAMPER_LOCATION_FRACTION, PAPER_MASS_RATIO,
                                RPM_TO_RAD_S)
 from turbine.devices import DEVICE_KINDS, make_devices
 from turbine.errors import ModelInputError, check_range
-from turbine.loads import make_loads
+from turbine.loads import DEFAULT_SHEAR_EXPONENT, make_loads
 
 __all__ = ["RunOptions", "build_case", "run_model", "MODELS", "WEIGHTS", "TUNING_CHOICES"]
 
@@ -56,6 +56,7 @@ class RunOptions:
     allow_unstable: bool = False
     design_seed: int | None = None        # seed of the loads the stroke-aware weights are tuned on (default seed + 1000)
     aero: str = "one-way"                 # 'two-way': the blades' own velocities in the inflow (turbine/aero_coupling.py)
+    shear_exponent: float = DEFAULT_SHEAR_EXPONENT   # power-law shear of the mean wind (0: uniform)
 
     @property
     def design_seed_used(self) -> int:
@@ -69,6 +70,7 @@ class RunOptions:
         if self.tuning not in TUNING_CHOICES:
             raise ModelInputError(f"--tuning = {self.tuning!r} is not one of {', '.join(TUNING_CHOICES)}")
         check_range("--tension", self.tension_n, 0.0, 1e7, "N")
+        check_range("--shear", self.shear_exponent, 0.0, 1.0)
         if self.aero not in AERO_MODES:
             raise ModelInputError(f"--aero = {self.aero!r} is not one of {', '.join(AERO_MODES)}")
         if self.design_seed is not None:
@@ -153,7 +155,7 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
             from turbine.turbulence import read_bts
             fld = read_bts(o.bts)
         loads = make_loads(tb, o.wind_m_s, o.ti, o.seed, o.duration_s, o.dt_s, o.rpm, o.pitch_deg,
-                           field_=fld, allow_beyond_cut_out=o.allow_beyond_cut_out)
+                           field_=fld, shear_exponent=o.shear_exponent, allow_beyond_cut_out=o.allow_beyond_cut_out)
         info["loads_wall_s"] = time.perf_counter() - t0
     dev = devices_for(tb, o)
     _check_fits_the_blade(tb, o)
@@ -183,7 +185,7 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
                 # a measured field (--bts) has one realization: the weights are tuned on it
                 design_loads = loads if o.bts else make_loads(
                     tb, o.wind_m_s, o.ti, o.design_seed_used, o.duration_s, o.dt_s, o.rpm, o.pitch_deg,
-                    allow_beyond_cut_out=o.allow_beyond_cut_out)
+                    shear_exponent=o.shear_exponent, allow_beyond_cut_out=o.allow_beyond_cut_out)
             # designed one-way: a two-way run gets the controller of the one-way run, so the two
             # differ by the aerodynamic coupling alone
             fb, rec = stroke_aware_lqr(replace(case, loads=design_loads.as_case_loads(), aero="one-way"),

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+from turbine.loads import DEFAULT_SHEAR_EXPONENT
+
 __all__ = ["ValidationPlan", "FULL_RECORD_S", "STATISTICAL_PREFIXES", "FORMULATION_CASES", "case_options",
            "plan_for_turbine", "multibody_jobs", "formulation_cases", "mark_indicative"]
 
@@ -33,6 +35,7 @@ class ValidationPlan:
     rpm: float = 12.1
     two_way: bool = True            # every case also with two-way aerodynamics, and the damping decays
     formulations: bool = True       # the floating-frame blade against the geometrically exact one
+    shear_exponent: float = DEFAULT_SHEAR_EXPONENT   # power-law shear of the mean wind (0: uniform)
     bands: dict | None = None       # frequency bands (bands_for); set by run_validation
 
     @classmethod
@@ -46,7 +49,7 @@ def case_options(label: str, plan: ValidationPlan, cable: str):
     from validation.runs import RunOptions
     dev, tension = ("ccatmd", float(label[6:]) * 1e3) if label.startswith("ccatmd") else (label, 0.0)
     return RunOptions(device=dev, tension_n=tension or 100e3, wind_m_s=plan.wind_m_s, ti=plan.ti, seed=plan.seed,
-                      duration_s=plan.duration_s, rpm=plan.rpm, cable=cable)
+                      duration_s=plan.duration_s, rpm=plan.rpm, cable=cable, shear_exponent=plan.shear_exponent)
 
 
 def plan_for_turbine(turbine, plan: ValidationPlan) -> ValidationPlan:

@@ -99,9 +99,10 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
 
     # ---- the multibody runs, all independent ----------------------------------------------
     _log(f"loads: {plan.wind_m_s:g} m/s, TI {plan.ti:g}, seed {plan.seed}, {plan.duration_s:g} s", verbose)
-    loads = make_loads(turbine, plan.wind_m_s, plan.ti, plan.seed, plan.duration_s, 0.01, plan.rpm)
+    loads = make_loads(turbine, plan.wind_m_s, plan.ti, plan.seed, plan.duration_s, 0.01, plan.rpm,
+                       shear_exponent=plan.shear_exponent)
     design_loads = make_loads(turbine, plan.wind_m_s, plan.ti, plan.seed + DESIGN_SEED_OFFSET, plan.duration_s, 0.01,
-                              plan.rpm)
+                              plan.rpm, shear_exponent=plan.shear_exponent)
     built = {label: build_case(turbine, case_options(label, plan, "consistent"), loads=loads, design_loads=design_loads)
              for label in plan.cases}
     decays = decay_cases(turbine, plan) if plan.two_way else None

@@ -15,6 +15,7 @@ from pathlib import Path
 
 from turbine.constants import MAX_ROTOR_SPEED_RPM
 from turbine.errors import ModelInputError, check_range
+from turbine.loads import DEFAULT_SHEAR_EXPONENT
 from turbine.modeshapes import MODE_SHAPE_SOURCES
 
 __all__ = ["DEFAULT_SHEAR_EXPONENT", "DEVICES", "TUNINGS", "MULTIBODY_CABLES", "add_turbine", "add_json",
@@ -23,8 +24,6 @@ __all__ = ["DEFAULT_SHEAR_EXPONENT", "DEVICES", "TUNINGS", "MULTIBODY_CABLES", "
            "add_workers", "turbine_from", "rotor_speed", "seed", "shear", "multibody_options", "run_options",
            "workers", "output_folder"]
 
-DEFAULT_SHEAR_EXPONENT = 0.2
-"""The power-law shear exponent of every command that makes loads: make_loads' own (turbine/loads.py)."""
 
 DEVICES = ("none", "tmd", "atmd", "ccatmd")
 TUNINGS = {"paper": "paper", "own": "own", "den-hartog": "den_hartog", "h2": "h2"}
