@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import functools
 import hashlib
 import io
 import os
@@ -14,7 +15,7 @@ import time
 import uuid
 from pathlib import Path
 
-__all__ = ["local_client", "dask_client", "run_jobs", "default_workers", "job_key"]
+__all__ = ["local_client", "dask_client", "run_jobs", "default_workers", "job_key", "code_fingerprint"]
 
 
 def default_workers() -> int:
@@ -92,10 +93,28 @@ def _stable_pickle(obj) -> bytes:
         return buf.getvalue()
 
 
+@functools.lru_cache(maxsize=1)
+def code_fingerprint() -> str:
+    """sha256 of the models' and the harness's source files and of the numerical libraries'
+    versions: a run kept by other code is not picked up by a resume."""
+    from importlib.metadata import version
+    root = Path(__file__).resolve().parents[1]
+    h = hashlib.sha256()
+    for pkg in ("turbine", "reduced_model", "multibody_model", "validation"):
+        for f in sorted((root / pkg).rglob("*.py")):
+            h.update(f.relative_to(root).as_posix().encode())
+            h.update(f.read_bytes())
+    for lib in ("numpy", "scipy", "numba", "exudyn"):
+        h.update(f"{lib}={version(lib)}".encode())
+    return h.hexdigest()
+
+
 def job_key(fn, args: tuple, kwargs: dict) -> str:
-    """The run-store key of a job: sha256 of its function's module and qualified name and of its
-    pickled arguments (_stable_pickle: a progress flag or a timing changes no key)."""
-    h = hashlib.sha256(f"{fn.__module__}:{fn.__qualname__}".encode())
+    """The run-store key of a job: sha256 of the code (code_fingerprint), its function's module
+    and qualified name and its pickled arguments (_stable_pickle: a progress flag or a timing
+    changes no key)."""
+    h = hashlib.sha256(code_fingerprint().encode())
+    h.update(f"{fn.__module__}:{fn.__qualname__}".encode())
     h.update(_stable_pickle((tuple(args), sorted(kwargs.items()))))
     return h.hexdigest()
 
