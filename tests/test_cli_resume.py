@@ -1,6 +1,5 @@
 """validate and paper keep their finished runs under <out>/runs: --resume picks them up (a
 non-empty --out folder is then allowed), --scheduler sends the runs to an existing Dask scheduler."""
-import json
 
 import pytest
 
@@ -54,16 +53,55 @@ def test_a_non_empty_folder_without_resume_or_overwrite_is_refused(command, tmp_
     assert [p.name for p in out.iterdir()] == ["report.md"]
 
 
+# A validate of a small plan in a fresh process: three multibody jobs (the uncontrolled 4 s run and
+# the eigenvalues parked and at 12.1 rpm), one after the other, so a SIGTERM can land after the first.
+_SMALL_VALIDATE = """
+import sys
+from dataclasses import replace
+from validation.checks import ValidationPlan
+import validation.cli.options as options
+SMALL = ValidationPlan(duration_s=4.0, cases=("none",), constant_tension_case=None, campbell_rpm=(0.0, 12.1),
+                       multibody_campbell_rpm=(0.0, 12.1), two_way=False, formulations=False)
+ValidationPlan.quick = classmethod(lambda cls: SMALL)
+full_options = options.multibody_options
+options.multibody_options = lambda args, progress=False: replace(full_options(args, progress), spin_up_s=4.0,
+                                                                   settle_s=4.0)
+from validation.cli import main
+raise SystemExit(main(sys.argv[1:]))
+"""
+
+
+def _validate(out, *extra):
+    import subprocess
+    import sys
+    return subprocess.Popen([sys.executable, "-c", _SMALL_VALIDATE, "validate", "--quick", "--workers", "1",
+                             "--quiet", "--out", str(out), *extra], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def _report_without_timings(out):
+    return [line for line in (out / "report.md").read_text().splitlines() if "wall time" not in line.lower()]
+
+
 @pytest.mark.slow
-def test_validate_resumed_reuses_its_runs_and_gives_the_same_checks(tmp_path, capsys):
-    out = tmp_path / "v"
-    argv = ["validate", "--quick", "--duration", "10", "--workers", "1", "--quiet", "--out", str(out), "--json"]
-    main(argv)
-    first = json.loads(capsys.readouterr().out)
-    kept = {p: p.stat().st_mtime_ns for p in (out / "runs").rglob("*") if p.is_file()}
-    assert kept, "the finished runs are kept under <out>/runs"
-    main(argv + ["--resume"])
-    second = json.loads(capsys.readouterr().out)
+def test_a_killed_validate_resumes_to_the_same_report(tmp_path):
+    import signal
+    import time
+    reference = _validate(tmp_path / "reference")
+    assert reference.wait(timeout=900) in (0, 1), reference.stderr.read()
+    out = tmp_path / "killed"
+    killed = _validate(out)
+    t0 = time.monotonic()
+    while not list((out / "runs").glob("*.pkl")):      # the first run finished and was kept
+        assert killed.poll() is None, killed.stderr.read()
+        assert time.monotonic() - t0 < 900
+        time.sleep(0.2)
+    killed.send_signal(signal.SIGTERM)
+    assert killed.wait(timeout=300) == 143, killed.stderr.read()
+    kept = {p: p.stat().st_mtime_ns for p in (out / "runs").glob("*.pkl")}
+    assert 1 <= len(kept) < 3 and not (out / "report.md").exists()
+    resumed = _validate(out, "--resume")
+    assert resumed.wait(timeout=900) in (0, 1), resumed.stderr.read()
     assert {p: p.stat().st_mtime_ns for p in kept} == kept          # picked up, not computed again
-    assert [(c["name"], c["value"], c["passed"]) for c in second["checks"]] == \
-           [(c["name"], c["value"], c["passed"]) for c in first["checks"]]
+    assert len(list((out / "runs").glob("*.pkl"))) == 3
+    assert _report_without_timings(out) == _report_without_timings(tmp_path / "reference")

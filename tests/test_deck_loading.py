@@ -1,7 +1,6 @@
 """Reading any OpenFAST turbine: the ElastoDyn reader's spellings, operating data, an OpenFAST
 .fst naming its decks, bad decks named by field (exit 2 from the CLI), and the packaged IEA 15 MW
 against its definition report."""
-import json
 import math
 import os
 import re

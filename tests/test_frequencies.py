@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from reduced_model import matrices as mx
-from reduced_model.modal import floquet_multipliers, frozen_modes, natural_frequencies
+from reduced_model.modal import floquet_multipliers, frozen_modes
 from reduced_model.parameters import build_parameters
 from reduced_model.statespace import ReducedSystem
 from turbine.constants import RPM_TO_RAD_S
@@ -140,7 +140,6 @@ def test_multiblade_labels_collapse_on_a_rigid_hub(nrel):
     # same blade mode in the rotating frame (their rotating-frame equivalents coincide), and in
     # the fixed frame the whirls sit at -1P and +1P from it: a swapped whirl sense would put a
     # label 2P away
-    from reduced_model import system_for
     from reduced_model import matrices as mx
     from reduced_model.modal import multiblade_frequencies
     from reduced_model.parameters import build_parameters

@@ -1,6 +1,5 @@
 """Every command of the CLI on the IEA 15 MW: frequencies, bem, loads, simulate with every device
 (reduced and multibody), stability, validate --quick; the paper's command refuses it."""
-import json
 from pathlib import Path
 
 import numpy as np

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from turbine import ModelInputError
-from turbine.loads import aero_for, gravity_generalized, make_loads
+from turbine.loads import gravity_generalized, make_loads
 from validation.cli import main
 
 

@@ -166,7 +166,6 @@ def test_same_inputs_give_bit_identical_results_in_both_models(nrel):
 
 def test_sigterm_mid_run_leaves_no_half_file(tmp_path):
     # a run killed at any moment leaves either nothing or a complete recording, never a temp file
-    import shutil
     from validation.recording import rerun_executable
     exe = rerun_executable()
     for delay in (1.0, 2.0, 3.0, 4.0, 5.0, 7.0):

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .deck import Polar, _Deck, find_decks, read_aerodyn_blade, read_polar
+from .deck import _Deck, find_decks, read_aerodyn_blade, read_polar
 from .errors import DeckError
 
 __all__ = ["RotorAero", "load_rotor_aero", "find_aerodyn_main", "OPENFAST_DEFAULT_AIR_DENSITY"]

@@ -145,7 +145,7 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
     checks = [c for c in v["checks"] if not c.indicative]
     n_ind = len(v["checks"]) - len(checks)
     n_fail = sum(not c.passed for c in checks)
-    out = [f"# ccatmd validate: reduced model vs multibody model", "",
+    out = ["# ccatmd validate: reduced model vs multibody model", "",
            f"**{len(checks) - n_fail} of {len(checks)} checks pass** "
            f"({'all passed' if n_fail == 0 else f'{n_fail} failed'}"
            f"{f'; {n_ind} more are indicative on this short record' if n_ind else ''}). Wind {v['plan']['wind_m_s']:g} m/s, "
