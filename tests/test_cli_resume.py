@@ -100,8 +100,9 @@ def test_a_killed_validate_resumes_to_the_same_report(tmp_path):
     assert killed.wait(timeout=300) == 143, killed.stderr.read()
     kept = {p: p.stat().st_mtime_ns for p in (out / "runs").glob("*.pkl")}
     assert 1 <= len(kept) < 3 and not (out / "report.md").exists()
-    resumed = _validate(out, "--resume")
+    resumed = _validate(out, "--resume", "--keep-runs")
     assert resumed.wait(timeout=900) in (0, 1), resumed.stderr.read()
     assert {p: p.stat().st_mtime_ns for p in kept} == kept          # picked up, not computed again
     assert len(list((out / "runs").glob("*.pkl"))) == 3
     assert _report_without_timings(out) == _report_without_timings(tmp_path / "reference")
+    assert not (tmp_path / "reference" / "runs").exists()           # done: the kept runs are removed

@@ -90,3 +90,23 @@ def test_a_jobs_key_is_the_same_in_two_fresh_processes_and_ignores_the_progress_
     run, run_with_progress, decay, other_grid = out[0]
     assert run == run_with_progress         # a progress bar changes no result
     assert len({run, decay, other_grid}) == 3   # different inputs: different keys
+
+
+class _Planted:
+    """What a planted file could ask a plain unpickler to call."""
+
+    def __reduce__(self):
+        import os
+        return (os.system, ("echo planted",))
+
+
+def test_a_planted_file_in_the_run_store_is_refused_not_run(tmp_path):
+    import pickle
+
+    from turbine.errors import ModelInputError
+    jobs = {"a": (_job, (0.3,), {})}
+    run_jobs(jobs, 1, progress=False, run_store=tmp_path)
+    (kept,) = tmp_path.glob("*.pkl")
+    kept.write_bytes(pickle.dumps(_Planted()))
+    with pytest.raises(ModelInputError, match="not a run ccatmd kept"):
+        run_jobs(jobs, 1, progress=False, run_store=tmp_path, resume=True)

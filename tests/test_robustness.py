@@ -246,7 +246,9 @@ def test_no_pickle_eval_or_open_listeners_in_the_package():
     pkgs = [ROOT / d for d in ("turbine", "reduced_model", "multibody_model", "validation")]
     for f in (p for d in pkgs for p in d.rglob("*.py")):
         src = f.read_text()
-        assert not re.search(r"\bimport pickle\b|\bpickle\.load|\beval\(|\bexec\(", src), f
+        assert not re.search(r"\bpickle\.loads?\(|\bpickle\.Unpickler\(|\beval\(|\bexec\(", src), f
+        # kept runs are read back only through the restricted unpickler (validation/parallel.py)
+        assert not re.search(r"\bimport pickle\b", src) or f.name == "parallel.py", f
         assert "0.0.0.0" not in src, f
     cli = (ROOT / "validation" / "cli" / "view.py").read_text()
     assert '"--bind", "127.0.0.1"' in cli                      # the web viewer

@@ -119,6 +119,26 @@ def job_key(fn, args: tuple, kwargs: dict) -> str:
     return h.hexdigest()
 
 
+_KEPT_RUN_MODULES = ("turbine.", "reduced_model.", "multibody_model.", "validation.")
+_NUMPY_RECONSTRUCTORS = {("numpy", "ndarray"), ("numpy", "dtype"), ("numpy.core.multiarray", "_reconstruct"),
+                         ("numpy._core.multiarray", "_reconstruct"), ("numpy.core.multiarray", "scalar"),
+                         ("numpy._core.multiarray", "scalar"), ("numpy.core.numeric", "_frombuffer"),
+                         ("numpy._core.numeric", "_frombuffer")}
+_BUILTINS = {"complex", "set", "frozenset", "slice", "range", "bytearray"}
+
+
+class _KeptRunUnpickler(pickle.Unpickler):
+    """Reads a kept run back, and nothing else: only this package's result classes, numpy's array
+    and scalar reconstructors, numpy dtypes and plain builtins may be named in the file, so a
+    stray or planted .pkl in the run store cannot make a resume call anything."""
+
+    def find_class(self, module, name):
+        if (module.startswith(_KEPT_RUN_MODULES) or (module, name) in _NUMPY_RECONSTRUCTORS
+                or module == "numpy.dtypes" or (module == "builtins" and name in _BUILTINS)):
+            return super().find_class(module, name)
+        raise pickle.UnpicklingError(f"{module}.{name} is not part of a kept run")
+
+
 class _RunStore:
     """Each job's result as <folder>/<job_key>.pkl, written atomically as soon as it is known."""
 
@@ -136,7 +156,12 @@ class _RunStore:
         for name in self.keys:
             if self.path(name).is_file():
                 with open(self.path(name), "rb") as f:
-                    out[name] = pickle.load(f)
+                    try:
+                        out[name] = _KeptRunUnpickler(f).load()
+                    except (pickle.UnpicklingError, EOFError, AttributeError, ImportError) as e:
+                        from turbine.errors import ModelInputError
+                        raise ModelInputError(f"--resume: {self.path(name)} is not a run ccatmd kept ({e}); "
+                                              f"remove it or the folder's runs/ to compute that run again") from None
         return out
 
     def keep(self, name, result) -> None:

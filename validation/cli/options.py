@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import shutil
 from pathlib import Path
 
 from turbine.constants import MAX_ROTOR_SPEED_RPM
@@ -21,7 +22,7 @@ from turbine.modeshapes import MODE_SHAPE_SOURCES
 __all__ = ["DEFAULT_SHEAR_EXPONENT", "DEVICES", "TUNINGS", "MULTIBODY_CABLES", "add_turbine", "add_json",
            "add_time", "add_seed", "add_wind", "add_turbulence", "add_pitch", "add_shear", "add_aero",
            "add_wind_field", "add_devices", "add_damper_tuning", "add_control", "add_multibody", "add_run_store",
-           "add_workers", "turbine_from", "rotor_speed", "seed", "shear", "multibody_options", "run_options",
+           "add_workers", "finish_run_store", "turbine_from", "rotor_speed", "seed", "shear", "multibody_options", "run_options",
            "workers", "output_folder"]
 
 
@@ -272,6 +273,16 @@ def add_run_store(p: argparse.ArgumentParser, *, out: str, resume: bool, overwri
         kept = "under --out and compute only the others (default on; --no-resume recomputes every one)"
     p.add_argument("--resume", action=argparse.BooleanOptionalAction, default=resume,
                    help=f"pick up the finished runs kept {kept}")
+    if overwrite:
+        p.add_argument("--keep-runs", action="store_true",
+                       help="keep --out/runs once the outputs are written (the full validate's runs are about "
+                            "360 MB); by default they are kept only until then, for a --resume after an interruption")
+
+
+def finish_run_store(args, out_dir: Path) -> None:
+    """The outputs are written: the kept runs have done their job unless --keep-runs."""
+    if not args.keep_runs:
+        shutil.rmtree(out_dir / "runs", ignore_errors=True)
 
 
 def output_folder(args) -> Path:

@@ -1,6 +1,6 @@
 """`ccatmd paper`: the paper's case table (docs/model.md §8) on both models, ours beside theirs;
-writes report.md, the figures and paper.rrd to --out, the finished runs under <out>/runs (picked
-up again with --resume).
+writes report.md, the figures and paper.rrd to --out, the finished runs under <out>/runs while it
+works (picked up again with --resume; removed once the outputs are written, unless --keep-runs).
 
 Exit status: 0 the table is made; 2 bad input (nothing written); 3 a solver failed.
 """
@@ -81,6 +81,7 @@ def run(args) -> tuple[int, dict]:
                                                 rotor_label=(labels or [None])[-1]),
                 markdown=None)
     atomic_write_text(out_dir / "report.md", paper_markdown(p, figs, rrd.name))
+    options.finish_run_store(args, out_dir)
     return EXIT_OK, {"cases": p["cases"], "seeds": seeds, "multibody_seeds": p["multibody_seeds"],
                      "clipped_fraction": p["clipped_fraction"], "duration_s": dur, "multibody": not args.no_multibody,
                      "pitch_deg": pitch, "wall_s": p["wall_s"], "report": str(out_dir / "report.md"), "rrd": str(rrd)}

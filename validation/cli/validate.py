@@ -1,6 +1,7 @@
 """`ccatmd validate`: the reduced model cross-checked against the multibody model; writes
-report.md, the figures, validate.rrd and validate.parquet to --out, the finished runs under
-<out>/runs (picked up again with --resume).
+report.md, the figures, validate.rrd and validate.parquet to --out; the finished runs under
+<out>/runs while it works (picked up again with --resume after an interruption; removed once
+the outputs are written, unless --keep-runs).
 
 Exit status: 0 every check passes; 1 a check failed; 2 bad input (nothing written); 3 a solver failed.
 """
@@ -73,6 +74,7 @@ def run(args) -> tuple[int, dict]:
     v = run_validation(tb, plan, mbo, verbose=not args.quiet, workers=workers, scheduler=args.scheduler,
                        run_store=out_dir / "runs", resume=args.resume)
     rrd = write_validation_outputs(v, out_dir, plan.seed)
+    options.finish_run_store(args, out_dir)
     result = {"passed": v["passed"], "checks": [c.as_dict() for c in v["checks"]],
               "n_checks": len(v["checks"]), "n_failed": sum(not (c.passed or c.indicative) for c in v["checks"]),
               "n_indicative": sum(c.indicative for c in v["checks"]), "calibrations": v["calibrations"],
