@@ -1,5 +1,5 @@
 """Every command of the CLI on the IEA 15 MW: frequencies, bem, loads, simulate with every device
-(reduced and multibody), stability, validate --quick; the paper's command refuses it."""
+(reduced and multibody), stability, validate --quick (slow tier); the paper's command refuses it."""
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +24,7 @@ def test_cli_commands_on_the_iea15mw(capsys, tmp_path):
 
 def test_cli_runs_and_validates_on_the_iea15mw(capsys, tmp_path):
     """Every computing command once on the IEA 15 MW, short: simulate with every device (reduced),
-    the multibody briefly, stability, validate --quick on 20 s records."""
+    the multibody briefly, stability (validate: the slow test below)."""
     import json
     from turbine.deck import read_aerodyn_blade
     from validation.cli import main
@@ -46,6 +46,13 @@ def test_cli_runs_and_validates_on_the_iea15mw(capsys, tmp_path):
     assert json.loads(capsys.readouterr().out)["model"] == "multibody"
     assert main(["stability", "--turbine", "iea15mw", "--device", "tmd", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["stable"] is True
+
+
+@pytest.mark.slow
+def test_the_iea15mw_quick_validation_keeps_its_pinned_verdict(capsys, tmp_path):
+    """validate --quick on 20 s records (15 multibody runs: the slow tier)."""
+    import json
+    from validation.cli import main
     code = main(["validate", "--turbine", "iea15mw", "--quick", "--duration", "20", "--out", str(tmp_path / "v"),
                  "--quiet", "--json"])
     v = json.loads(capsys.readouterr().out)

@@ -17,7 +17,7 @@ MB = MultibodyOptions(spin_up_s=4.0, settle_s=4.0)
 
 @pytest.fixture(scope="module")
 def short_validation(nrel):
-    return run_validation(nrel, SHORT, MB, verbose=False)
+    return run_validation(nrel, SHORT, MB, verbose=False, workers=2)
 
 
 def test_every_check_has_value_reference_tolerance_and_verdict(short_validation):
@@ -98,7 +98,17 @@ def test_recording_holds_the_simulated_arrays_and_the_layout(short_validation, t
     assert {"3D", "TimeSeries", "TextDocument"} <= classes, classes
 
 
-def test_validate_cli_writes_report_and_recording(tmp_path, capsys):
+def test_validate_cli_writes_report_and_recording(tmp_path, capsys, monkeypatch):
+    # the command's own path on a small plan (one-way, two cases, short pre-roll): the checks
+    # themselves are the fixture's and the validation tier's business
+    from dataclasses import replace
+
+    import validation.cli.options as options
+    small = replace(SHORT, two_way=False, formulations=False)
+    monkeypatch.setattr(ValidationPlan, "quick", classmethod(lambda cls: small))
+    full_options = options.multibody_options
+    monkeypatch.setattr(options, "multibody_options",
+                        lambda args, progress=False: replace(full_options(args, progress), spin_up_s=4.0, settle_s=4.0))
     out = tmp_path / "val"
     code = main(["validate", "--quick", "--duration", "10", "--out", str(out), "--json", "--quiet"])
     d = json.loads(capsys.readouterr().out)
@@ -107,6 +117,7 @@ def test_validate_cli_writes_report_and_recording(tmp_path, capsys):
     assert d["checks"] and all({"name", "value", "reference", "tolerance", "passed"} <= set(c) for c in d["checks"])
     assert "Checks" in (out / "report.md").read_text()
     assert not list(out.glob(".*"))     # no temporary files left
+    assert not (out / "runs").exists()  # the kept runs are removed once the outputs are written
 
 
 def test_validate_bad_duration_exits_2_and_writes_nothing(tmp_path, capsys):
@@ -143,7 +154,7 @@ PAPER_SECTION_6_1 = {
 
 def test_paper_command_writes_the_side_by_side_table(tmp_path, capsys):
     out = tmp_path / "paper"
-    code = main(["paper", "--seeds", "2", "--duration", "20", "--no-multibody", "--out", str(out), "--json", "--quiet"])
+    code = main(["paper", "--seeds", "2", "--duration", "10", "--no-multibody", "--out", str(out), "--json", "--quiet"])
     assert code == 0
     d = json.loads(capsys.readouterr().out)
     cases = {c["case"]: c for c in d["cases"]}

@@ -98,8 +98,8 @@ KNOWN_FAILURES = {
         "damping.two_way.multibody.edge": _EDGE_DAMPING,
         "frequency.ffrf_vs_ge.parked.blade_out_of_plane": _FFRF_FLAP,
     },
-    # the IEA 15 MW (`--turbine iea15mw`), quick plan, on the fast tier's 20 s records
-    # (tests/test_iea15mw_commands.py) and on 60 s (2026-12-17): the same single failure
+    # the IEA 15 MW (`--turbine iea15mw`), quick plan, on 20 s records
+    # (tests/test_iea15mw_commands.py, slow tier) and on 60 s (2026-12-17): the same single failure
     "iea15mw-quick": {
         "damping.two_way.multibody.edge": _EDGE_DAMPING_IEA,
     },
