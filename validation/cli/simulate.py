@@ -8,6 +8,8 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from turbine.errors import ModelInputError
+
 from . import options
 from .exit_codes import EXIT_OK, EXIT_SOLVER_FAILED
 
@@ -49,6 +51,9 @@ def run(args) -> tuple[int, dict]:
     tb = options.turbine_from(args)
     o = options.run_options(args, shear_exponent=options.shear(args))
     mb = options.multibody_options(args, progress=o.duration_s >= 30) if args.model == "multibody" else None
+    if mb is not None and mb.blade == "ffrf" and o.aero != "one-way":
+        # refused before the loads and the controller are made, not after
+        raise ModelInputError("--multibody-blade ffrf takes --aero one-way only (two-way: --multibody-blade ge)")
     case, loads, info = build_case(tb, o)
     res = run_model(args.model, case, mb)
     out = {"model": args.model, "device": o.device, "cable": o.cable, "tension_N": o.tension_n,
