@@ -119,10 +119,8 @@ def test_multiblade_modes_agree_with_the_floquet_frequencies(nrel):
         assert len({round(x, 9) for x in exact}) == 3
         # and their mean is the blade frequency natural_frequencies reports (frozen-time branches)
         assert np.mean(exact) == pytest.approx(np.mean(fl[key]), rel=1e-3)
-    # fixed frame: forward whirl = rotating + 1P, backward = rotating - 1P
-    f1p = 12.1 / 60
-    assert mbc["in"]["forward_whirl"]["fixed_hz"] == pytest.approx(mbc["in"]["forward_whirl"]["rotating_hz"] + f1p)
-    assert mbc["in"]["backward_whirl"]["fixed_hz"] == pytest.approx(mbc["in"]["backward_whirl"]["rotating_hz"] - f1p)
+    # the fixed-frame whirls are checked against a simulated response's spectrum in
+    # tests/test_multiblade_whirl.py, not against the shift that defines them
 
 
 def test_whirl_fit_recovers_known_whirls():
