@@ -103,3 +103,19 @@ def make_result():
                                 np.zeros((3, t.size)), np.zeros((3, t.size)) if cable_tension is None else cable_tension,
                                 meta=dict(meta or {}), failed=failed)
     return make
+
+
+# --- the fast tier on every core (pytest -n auto --dist loadgroup) ---------------------------
+_MODULE_FIXTURE = "scope=\"module\""
+
+
+def pytest_collection_modifyitems(config, items):
+    """Tests of a module with a module-scoped fixture stay on one xdist worker (the fixture is
+    built once); every other test goes to whichever worker is free."""
+    shares = {}
+    for item in items:
+        path = item.path
+        if path not in shares:
+            shares[path] = _MODULE_FIXTURE in path.read_text(encoding="utf-8", errors="replace")
+        if shares[path]:
+            item.add_marker(pytest.mark.xdist_group(path.stem))
