@@ -144,7 +144,7 @@ def test_multibody_free_decay_against_the_linearized_damping(nrel):
     opt = MultibodyOptions(spin_up_s=8.0, settle_s=6.0, step_multiple=1)
     case = steady_case(nrel, 12.0, 12.1, "two-way")
     pred = predicted_damping(case)
-    got = decay_damping("multibody", case, pred, opt)
+    got = decay_damping("multibody", case, pred, opt, modes=("flap",))
     assert got["flap"]["damping_ratio"] == pytest.approx(pred["flap"]["damping_ratio"], rel=0.03)
     ls = case.meta["loads_set"]
     v = np.zeros_like(ls.derivatives.values)
@@ -153,7 +153,7 @@ def test_multibody_free_decay_against_the_linearized_damping(nrel):
     case = replace(case, loads=ls.as_case_loads(), meta=dict(case.meta, loads_set=ls))
     pred = predicted_damping(case)
     assert pred["edge"]["damping_ratio"] > 5 * pred["edge"]["structural_damping_ratio"]
-    got = decay_damping("multibody", case, pred, opt)
+    got = decay_damping("multibody", case, pred, opt, modes=("edge",))
     assert got["edge"]["damping_ratio"] == pytest.approx(pred["edge"]["damping_ratio"], rel=0.03)
 
 

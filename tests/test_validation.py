@@ -10,8 +10,10 @@ from validation.checks import ValidationPlan, run_validation
 from validation.cli import main
 from validation.recording import read_scalars, record_runs, validation_blueprint, view_step
 
+# both aerodynamics and every family of checks but the floating-frame blade's (its checks:
+# tests/test_checks_formulations.py; its physics: tests/test_ffrf.py)
 SHORT = ValidationPlan(duration_s=8.0, cases=("none", "ccatmd200"), constant_tension_case=None,
-                       campbell_rpm=(0.0, 12.1), multibody_campbell_rpm=(0.0, 12.1))
+                       campbell_rpm=(0.0, 12.1), multibody_campbell_rpm=(0.0, 12.1), formulations=False)
 MB = MultibodyOptions(spin_up_s=4.0, settle_s=4.0)
 
 

@@ -73,9 +73,10 @@ def predicted_damping(case: Case) -> dict:
     return out
 
 
-def decay_damping(model: str, case: Case, predicted: dict | None = None, multibody_options=None) -> dict:
+def decay_damping(model: str, case: Case, predicted: dict | None = None, multibody_options=None,
+                  modes: tuple = tuple(MODES)) -> dict:
     """{'edge'|'flap': {'frequency_hz', 'damping_ratio'}} of the model's free decay about the
-    case's steady state."""
+    case's steady state (of the modes asked for: one pulse and decay each)."""
     predicted = predicted or predicted_damping(case)
     if model == "multibody":
         from multibody_model import MultibodyOptions
@@ -88,7 +89,7 @@ def decay_damping(model: str, case: Case, predicted: dict | None = None, multibo
     if r0.failed:
         raise RuntimeError(f"{model}: steady run failed: {r0.message}")
     out = {}
-    for name, (d, _) in MODES.items():
+    for name, (d, _) in ((m, MODES[m]) for m in modes):
         pl = with_pulse(case.turbine, loads, d, PULSE["p_n_m"], PULSE["duration_s"], azimuth0_rad=case.azimuth0_rad)
         r1 = run_model(model, replace(base, loads=pl.as_case_loads()), multibody_options)
         if r1.failed:
