@@ -119,3 +119,17 @@ def pytest_collection_modifyitems(config, items):
             shares[path] = _MODULE_FIXTURE in path.read_text(encoding="utf-8", errors="replace")
         if shares[path]:
             item.add_marker(pytest.mark.xdist_group(path.stem))
+
+
+def pytest_configure(config):
+    """With xdist workers, compile the reduced model's numba kernels once here in the controller
+    before they start (about 30 s cold): each worker, and each process a test starts, then loads
+    them from numba's cache instead of compiling them again at the same time."""
+    if hasattr(config, "workerinput") or not getattr(config.option, "numprocesses", None):
+        return
+    from reduced_model import simulate
+    from validation.runs import RunOptions, build_case
+    turbine = load_turbine()
+    for aero in ("one-way", "two-way"):
+        case, _, _ = build_case(turbine, RunOptions(device="ccatmd", duration_s=2.0, aero=aero, weights="paper"))
+        simulate(case)
