@@ -8,7 +8,6 @@ can carry reductions. The table (one row per case) is written to <store>/sweep.p
 """
 from __future__ import annotations
 
-import contextlib
 import hashlib
 import itertools
 import json
@@ -178,9 +177,9 @@ def run_sweep(specs: list[dict], store: Path, *, workers: int | None = None, sch
               resume: bool = True, progress: bool = True, limit: int | None = None) -> dict:
     """Run the missing cases on Dask, writing each row as it finishes. limit: stop after that many
     new cases (for tests of interruption)."""
-    from dask.distributed import Client, as_completed
+    from dask.distributed import as_completed
 
-    from validation.parallel import default_workers, local_client
+    from validation.parallel import dask_client, default_workers
     have = {p.stem for p in (store / "cases").glob("*.json")} if resume and (store / "cases").is_dir() else set()
     todo = [s for s in specs if s["key"] not in have]
     if limit is not None:
@@ -190,16 +189,7 @@ def run_sweep(specs: list[dict], store: Path, *, workers: int | None = None, sch
     failed = 0
     done = reused
     if todo:
-        with contextlib.ExitStack() as stack:
-            if scheduler:
-                try:
-                    client = Client(scheduler, timeout="20s")
-                except (OSError, ValueError, TypeError) as e:
-                    raise ModelInputError(f"--scheduler = {scheduler!r}: cannot connect ({type(e).__name__}: "
-                                          f"{str(e).splitlines()[0] if str(e) else ''})") from None
-                stack.callback(client.close)
-            else:
-                client = stack.enter_context(local_client(workers or default_workers()))
+        with dask_client(workers or default_workers(), scheduler) as client:
             store.mkdir(parents=True, exist_ok=True)
             (store / "cases").mkdir(exist_ok=True)
             futs = client.map(run_case, todo, pure=False, key=[f"case-{s['key']}" for s in todo])
