@@ -29,9 +29,16 @@ def test_resume_and_scheduler_reach_the_library(command, module, function, tmp_p
     (out / "report.md").write_text("an earlier run")
     calls = []
     monkeypatch.setattr(module, function, _recorder(calls))
+    import contextlib
+
+    import validation.parallel
+    connected = []
+    # the command's first connection to the scheduler (a bad address is refused before any work)
+    monkeypatch.setattr(validation.parallel, "dask_client",
+                        lambda workers, scheduler=None: contextlib.nullcontext(connected.append(scheduler)))
     # a non-empty folder is allowed with --resume: the command gets as far as the runs
     assert main([command, "--out", str(out), "--resume", "--scheduler", SCHEDULER, "--shear", "0.1"]) == 3
-    assert "Reached" in capsys.readouterr().err
+    assert "Reached" in capsys.readouterr().err and connected == [SCHEDULER]
     args, kw = calls[0]
     assert kw["scheduler"] == SCHEDULER and kw["run_store"] == out / "runs" and kw["resume"] is True
     # the shear reaches the loads: the paper's keyword, the validation plan's field

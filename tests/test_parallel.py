@@ -97,7 +97,15 @@ class _Planted:
 
     def __reduce__(self):
         import os
-        return (os.system, ("echo planted",))
+        return (os.getpid, ())
+
+
+def _short_str(text: str) -> bytes:
+    return b"\x8c" + bytes([len(text)]) + text.encode()
+
+
+# protocol 4's STACK_GLOBAL with a dotted name inside an allowed module: validation.parallel's `os`
+THROUGH_A_MODULE = b"\x80\x04" + _short_str("validation.parallel") + _short_str("os.getpid") + b"\x93)R."
 
 
 def test_a_planted_file_in_the_run_store_is_refused_not_run(tmp_path):
@@ -107,6 +115,8 @@ def test_a_planted_file_in_the_run_store_is_refused_not_run(tmp_path):
     jobs = {"a": (_job, (0.3,), {})}
     run_jobs(jobs, 1, progress=False, run_store=tmp_path)
     (kept,) = tmp_path.glob("*.pkl")
-    kept.write_bytes(pickle.dumps(_Planted()))
-    with pytest.raises(ModelInputError, match="not a run ccatmd kept"):
-        run_jobs(jobs, 1, progress=False, run_store=tmp_path, resume=True)
+    for planted in (pickle.dumps(_Planted()), THROUGH_A_MODULE):
+        assert pickle.loads(planted) == os.getpid()       # a plain unpickler would call it
+        kept.write_bytes(planted)
+        with pytest.raises(ModelInputError, match="not a run ccatmd kept"):
+            run_jobs(jobs, 1, progress=False, run_store=tmp_path, resume=True)

@@ -76,6 +76,8 @@ BAD_CLI = [
     (["paper", "--rpm", "10", "--out", "p"], "--rpm"),                 # the paper's cases are at 12.1 rpm
     (["validate", "--duration", "-5", "--out", "v"], "--duration"),
     (["validate", "--shear", "2", "--out", "v"], "--shear"),
+    (["validate", "--scheduler", "nonsense://x", "--out", "v"], "--scheduler"),   # refused before anything is made
+    (["paper", "--scheduler", "nonsense://x", "--out", "p"], "--scheduler"),
     (["validate", "--workers", "2", "--scheduler", "tcp://127.0.0.1:1", "--out", "v"], "--scheduler"),
     (["bem", "--wind", "-1"], "wind"),
     (["bem", "--wind", "10", "--shear", "1.5"], "--shear"),

@@ -133,9 +133,13 @@ class _KeptRunUnpickler(pickle.Unpickler):
     stray or planted .pkl in the run store cannot make a resume call anything."""
 
     def find_class(self, module, name):
-        if (module.startswith(_KEPT_RUN_MODULES) or (module, name) in _NUMPY_RECONSTRUCTORS
-                or module == "numpy.dtypes" or (module == "builtins" and name in _BUILTINS)):
-            return super().find_class(module, name)
+        if "." not in name:       # a dotted name would reach through a module to anything it imports
+            if (module, name) in _NUMPY_RECONSTRUCTORS or (module == "builtins" and name in _BUILTINS):
+                return super().find_class(module, name)
+            if module.startswith(_KEPT_RUN_MODULES) or module == "numpy.dtypes":
+                found = super().find_class(module, name)
+                if isinstance(found, type) and found.__module__.startswith((*_KEPT_RUN_MODULES, "numpy")):
+                    return found      # a class defined there (a result type, a dtype), not a function
         raise pickle.UnpicklingError(f"{module}.{name} is not part of a kept run")
 
 
@@ -158,7 +162,7 @@ class _RunStore:
                 with open(self.path(name), "rb") as f:
                     try:
                         out[name] = _KeptRunUnpickler(f).load()
-                    except (pickle.UnpicklingError, EOFError, AttributeError, ImportError) as e:
+                    except Exception as e:      # whatever a foreign or truncated file raises
                         from turbine.errors import ModelInputError
                         raise ModelInputError(f"--resume: {self.path(name)} is not a run ccatmd kept ({e}); "
                                               f"remove it or the folder's runs/ to compute that run again") from None

@@ -8,13 +8,12 @@ from __future__ import annotations
 from turbine.constants import (NREL_TOWER_FA_HZ, NREL_TOWER_SS_HZ, PAPER_BLADE_IN_PLANE_HZ,
                                PAPER_BLADE_OUT_OF_PLANE_HZ)
 from turbine.errors import ModelInputError
+from validation.checks.frequencies import FREQUENCY_KEYS
 
 from . import options
 from .exit_codes import EXIT_OK
 
 __all__ = ["add_parser", "run", "show"]
-
-FREQUENCY_KEYS = ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz", "tower_fore_aft_hz")
 
 
 def add_parser(sub) -> None:

@@ -256,7 +256,12 @@ def add_workers(p: argparse.ArgumentParser, what: str) -> None:
 
 
 def workers(args) -> int:
-    from validation.parallel import default_workers
+    """--workers, or with --scheduler a first connection to it, so that an unreachable scheduler
+    is refused (exit 2) before any folder is made or any load computed."""
+    from validation.parallel import dask_client, default_workers
+    if getattr(args, "scheduler", None):
+        with dask_client(1, args.scheduler):
+            pass
     if args.workers is None:
         return default_workers()
     return int(check_range("--workers", args.workers, 1, 256))
