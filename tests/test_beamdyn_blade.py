@@ -113,6 +113,8 @@ def test_iea15mw_condensed_bending_is_the_schur_complement_of_each_station():
     s = blade_beam_sections(tb, 24, 0.5, 0.7)
     text = " ".join(s.notes)
     assert s.source == "beamdyn" and "condensed" in text and "pre-bend" in text and "mass-centre" in text
+    off = s.stiffness - np.einsum("nii->ni", s.stiffness)[:, :, None] * np.eye(6)
+    assert not np.any(off)            # Exudyn's geometrically exact beam takes a diagonal section only
 
 
 def test_a_beamdyn_turbine_gives_both_models_the_same_blade(monkeypatch):

@@ -133,14 +133,18 @@ def test_a_tower_stiffer_than_the_blades_is_refused_naming_the_tower_file(tmp_pa
 
 def test_iea15mw_is_the_definition_reports_turbine():
     """`--turbine iea15mw` against the IEA-15-240-RWT definition report (Gaertner et al. 2020,
-    NREL/TP-5000-75698, Table 1-1): rated rotor speed 7.56 rpm, rated power 15 MW, rotor diameter
-    240 m and hub height 150 m (nominal: the deck's TipRad 120.97 m at -4 deg precone spans
+    NREL/TP-5000-75698, Table 1-1): rated rotor speed 7.56 rpm, rated power 15 MW, blade length
+    117 m, precone -4 deg, rotor diameter 240 m and hub height 150 m (nominal: the deck's TipRad 120.97 m at -4 deg precone spans
     241.4 m, its TowerHt + Twr2Shft is 148.7 m, both within 1 %). Above rated the BEM pitch that
     holds rated power rises with the wind; below it the blades stay at fine pitch."""
     tb = load_turbine("iea15mw")
     op = tb.operating
-    assert op.rated_rotor_speed_rpm == pytest.approx(7.56)
-    assert op.rated_power_w == pytest.approx(15e6)
+    assert op.rated_rotor_speed_rpm == 7.56 and op.rated_power_w == 15e6
+    assert tb.blade_length_m == pytest.approx(117.0) and tb.deck.precone_deg == -4.0   # Table 1-1: 117 m, -4 deg
+    # what operating.json lacks is derived and says so (the tower's Rayleigh estimate is an upper
+    # bound: TowerBsHt = 15 m, the monopile is not in it)
+    assert "tabular" in op.sources["rated_wind_m_s"] and "Rayleigh" in op.sources["tower_fore_aft_hz"]
+    assert "upper bound" in op.sources["tower_fore_aft_hz"]
     diameter = 2 * tb.deck.tip_radius_m * math.cos(math.radians(tb.deck.precone_deg))
     assert diameter == pytest.approx(240.0, rel=0.01)
     assert op.hub_height_m == pytest.approx(150.0, rel=0.01)

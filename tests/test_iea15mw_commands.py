@@ -22,7 +22,7 @@ def test_cli_commands_on_the_iea15mw(capsys, tmp_path):
     assert lo["out_of_plane_N"]["mean"] > 0
     assert main(["frequencies", "--turbine", "nowhere-15mw"]) == 2
 
-def test_cli_runs_and_validates_on_the_iea15mw(capsys, tmp_path):
+def test_cli_runs_on_the_iea15mw(capsys, tmp_path):
     """Every computing command once on the IEA 15 MW, short: simulate with every device (reduced),
     the multibody briefly, stability (validate: the slow test below)."""
     import json
