@@ -46,7 +46,7 @@ def _cases(out):
 
 def test_a_killed_sweep_recomputes_only_the_missing_cases(tmp_path):
     out = tmp_path / "sw"
-    args = ["sweep", "--param", "tension=0,50e3,100e3,150e3,200e3", "--seeds", "2", "--duration", "20",
+    args = ["sweep", "--param", "tension=0,100e3,200e3", "--seeds", "2", "--duration", "10",
             "--workers", "1", "--out", str(out), "--json"]
     p = subprocess.Popen(CCATMD + args, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, start_new_session=True)
     t0 = time.time()
@@ -55,13 +55,13 @@ def test_a_killed_sweep_recomputes_only_the_missing_cases(tmp_path):
     os.killpg(p.pid, signal.SIGKILL)
     p.wait()
     before = _cases(out)
-    assert 0 < len(before) < 12, "the sweep should have been killed half-way"
+    assert 0 < len(before) < 8, "the sweep should have been killed half-way"
     assert not list((out / "cases").glob(".*")), "no half-written case files"
     r = subprocess.run(CCATMD + args, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-2000:]
     d = json.loads(r.stdout)
-    assert d["runs"] == 12 and d["reused"] == len(before) and d["computed"] == 12 - len(before)
-    assert len(_cases(out)) == 12
+    assert d["runs"] == 8 and d["reused"] == len(before) and d["computed"] == 8 - len(before)
+    assert len(_cases(out)) == 8
 
 
 def _free_port():

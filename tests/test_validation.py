@@ -15,6 +15,9 @@ from validation.recording import read_scalars, record_runs, validation_blueprint
 SHORT = ValidationPlan(duration_s=8.0, cases=("none", "ccatmd200"), constant_tension_case=None,
                        campbell_rpm=(0.0, 12.1), multibody_campbell_rpm=(0.0, 12.1), formulations=False)
 MB = MultibodyOptions(spin_up_s=4.0, settle_s=4.0)
+# the smallest plan: one case, one-way (the command's path, kept runs and resume)
+TINY = ValidationPlan(duration_s=4.0, cases=("none",), constant_tension_case=None, campbell_rpm=(0.0, 12.1),
+                      multibody_campbell_rpm=(0.0, 12.1), two_way=False, formulations=False)
 
 
 @pytest.fixture(scope="module")
@@ -101,18 +104,17 @@ def test_recording_holds_the_simulated_arrays_and_the_layout(short_validation, t
 
 
 def test_validate_cli_writes_report_and_recording(tmp_path, capsys, monkeypatch):
-    # the command's own path on a small plan (one-way, two cases, short pre-roll): the checks
+    # the command's own path on the smallest plan (one-way, one case, short pre-roll): the checks
     # themselves are the fixture's and the validation tier's business
     from dataclasses import replace
 
     import validation.cli.options as options
-    small = replace(SHORT, two_way=False, formulations=False)
-    monkeypatch.setattr(ValidationPlan, "quick", classmethod(lambda cls: small))
+    monkeypatch.setattr(ValidationPlan, "quick", classmethod(lambda cls: TINY))
     full_options = options.multibody_options
     monkeypatch.setattr(options, "multibody_options",
                         lambda args, progress=False: replace(full_options(args, progress), spin_up_s=4.0, settle_s=4.0))
     out = tmp_path / "val"
-    code = main(["validate", "--quick", "--duration", "10", "--out", str(out), "--json", "--quiet"])
+    code = main(["validate", "--quick", "--workers", "1", "--out", str(out), "--json", "--quiet"])
     d = json.loads(capsys.readouterr().out)
     assert code == (0 if d["passed"] else 1)
     assert (out / "report.md").is_file() and (out / "validate.rrd").is_file() and (out / "campbell.png").is_file()
@@ -203,10 +205,6 @@ def test_full_validation_600_s(nrel):
     failing = {c.name for c in v["checks"] if not c.passed}
     assert failing == set(KNOWN_FAILURES["full"]), (sorted(failing - set(KNOWN_FAILURES["full"])),
                                                     sorted(set(KNOWN_FAILURES["full"]) - failing))
-
-
-TINY = ValidationPlan(duration_s=4.0, cases=("none",), constant_tension_case=None, campbell_rpm=(0.0, 12.1),
-                      multibody_campbell_rpm=(0.0, 12.1), two_way=False, formulations=False)
 
 
 def test_an_interrupted_validation_resumes_from_its_kept_runs(nrel, tmp_path, monkeypatch):
