@@ -134,6 +134,9 @@ def test_reduced_free_decay_matches_the_linearized_damping(nrel):
     assert pred["flap"]["damping_ratio"] > 0.3
 
 
+# slow tier: two free decays, 40 s of CPU (the fast tier's short validation checks the flap and edge
+# decays against the same prediction, tests/test_validation.py)
+@pytest.mark.slow
 def test_multibody_free_decay_against_the_linearized_damping(nrel):
     """The multibody model's free decays (12 m/s, two-way): the flap mode's damping within 3 % of
     the prediction; the nodal in-plane damping on its own (the table's dpT/dv_in x 20, the rest

@@ -34,7 +34,8 @@ def test_nrel_beamdyn_deck_is_the_report_blade_but_for_mass_and_shear(nrel):
     assert np.allclose(bd.inertia * adj, rep.inertia, rtol=1e-9)
     assert np.allclose(bd.stiffness[:, 1, 1], 0.1 * bd.ea, rtol=1e-9)
 
-@pytest.mark.parametrize("rpm", [0.0, 12.1])
+# rotating, the frequencies come from free decays (30 s of CPU): the slow tier
+@pytest.mark.parametrize("rpm", [0.0, pytest.param(12.1, marks=pytest.mark.slow)])
 def test_nrel_beamdyn_and_report_multibody_agree(nrel, rpm):
     """Built from the BeamDyn deck with the deck's two differences made equal (mass x AdjBlMs,
     GA = 10 EA), the multibody's first flap and edge frequencies are those of the ElastoDyn +
