@@ -206,7 +206,7 @@ def run_options(args, **loads):
         device=args.device, tension_n=args.tension, cable=args.reduced_cable, rpm=rotor_speed(args),
         tuning=TUNINGS[args.tuning], rotation_corrected=args.rotation_corrected,
         tmd_frequency_rad_s=_tmd_frequency_rad_s(args), mass_ratio=args.mass_ratio,
-        location_fraction=args.location, design=args.design,
+        location_fraction=args.location, design=getattr(args, "design", d.design),
         weights=getattr(args, "weights", d.weights), stroke_limit_m=getattr(args, "stroke_limit", d.stroke_limit_m),
         force_limit_n=getattr(args, "force_limit", d.force_limit_n),
         wind_m_s=getattr(args, "wind", d.wind_m_s), ti=getattr(args, "ti", d.ti),

@@ -17,12 +17,12 @@ import numpy as np
 
 from turbine.errors import Interrupted, ModelInputError, SolverError, interrupt_signal, request_interrupt
 
-from . import bem, frequencies, loads, matrices, paper, simulate, stability, sweep, validate, view
+from . import bem, frequencies, loads, matrices, openfast, paper, simulate, stability, sweep, validate, view
 from .exit_codes import EXIT_BAD_INPUT, EXIT_CODES_HELP, EXIT_INTERRUPTED, EXIT_SOLVER_FAILED
 
 __all__ = ["SUBCOMMANDS", "build_parser", "subcommand_parsers", "arguments", "main"]
 
-SUBCOMMANDS = (frequencies, matrices, bem, loads, simulate, stability, validate, paper, sweep, view)
+SUBCOMMANDS = (frequencies, matrices, bem, loads, simulate, stability, validate, paper, sweep, openfast, view)
 """Each module: add_parser(subparsers), which sets the defaults run (args -> (exit status, output))
 and show (output -> text on stdout)."""
 
