@@ -55,6 +55,7 @@ class OpenFASTDeckOptions:
     steady_wind_m_s: float | None = None
     shear_exponent: float = 0.0
     hub_height_m: float = 90.0        # InflowWind's reference height of the power law
+    output_dt_s: float | None = None  # [s] output step; None: the case's dt
 
 
 def _copy_polar(src: Path, dst: Path) -> None:
@@ -214,7 +215,7 @@ def _main(case, opt: OpenFASTDeckOptions, rho: float, compute_servo: bool) -> di
                EDFile=f"{ROOT_NAME}_ElastoDyn.dat", InflowFile=f"{ROOT_NAME}_InflowWind.dat",
                AeroFile=f"{ROOT_NAME}_AeroDyn.dat", ServoFile=f"{ROOT_NAME}_ServoDyn.dat",
                SeaStFile="unused", HydroFile="unused", SubFile="unused", MooringFile="unused", IceFile="unused",
-               SoilFile="unused", SumPrint=True, SttsTime=10.0, ChkptTime=99999.0, DT_Out=case.dt_s,
+               SoilFile="unused", SumPrint=True, SttsTime=10.0, ChkptTime=99999.0, DT_Out=opt.output_dt_s or case.dt_s,
                TStart=opt.preroll_s, OutFileFmt=2, TabDelim=True, OutFmt="ES15.7E2", Linearize=False,
                CalcSteady=False, TrimCase=3, TrimTol=0.001, TrimGain=0.01, Twr_Kdmp=0.0, Bld_Kdmp=0.0,
                NLinTimes=2, LinTimes=[30.0, 60.0], LinInputs=1, LinOutputs=1, LinOutJac=False, LinOutMod=False,

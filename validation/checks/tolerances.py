@@ -54,6 +54,15 @@ TOLERANCES = {
                                        "under identical loads (blade 1)", FIDELITY_GOAL),
     "formulation_std": (0.005, "the floating-frame blade's std within 0.5 % of the geometrically exact beam's",
                         FIDELITY_GOAL),
+    "openfast_mean": (0.10, "each model's mean tip deflection (the three blades' average) within 10 % of OpenFAST's on "
+                            "the same case: ElastoDyn has its own mode shapes and tower, so the number is an outside "
+                            "one", CHOSEN_BEFORE),
+    "openfast_1p": (0.10, "the 1P amplitude of the tip (gravity and shear, quasi-static) within 10 % of OpenFAST's",
+                    CHOSEN_BEFORE),
+    "openfast_1p_phase_deg": (10.0, "the phase of the 1P tip response within 10 deg of OpenFAST's: the sign of the "
+                                    "gravity sag, which the frames fix", CHOSEN_BEFORE),
+    "openfast_stroke_1p": (0.15, "the damper's 1P stroke within 15 % of OpenFAST's StC (the damper rides on the "
+                                 "blade's 1P motion)", CHOSEN_BEFORE),
     "mean_in_plane_sign": (0.0, "thrust and pT both push the tip toward the leading edge (turbine/frames.py), so the "
                                 "mean in-plane deflection is positive",
                            "a sign from the load directions (docs/model.md §1), no tolerance"),

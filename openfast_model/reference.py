@@ -1,0 +1,65 @@
+"""The OpenFAST results shipped with the package: which cases, and reading one back.
+
+Each case is a set of `ccatmd simulate` options; `scripts/openfast_references.py` writes its
+input set with `ccatmd openfast write`, runs OpenFAST v5.0.0 on it and keeps the output file
+(the channels of channels.py only, at REFERENCE_OUTPUT_DT_S) with the options beside it, in
+openfast_model/reference_data/ (its README says which OpenFAST, built how, run how)."""
+from __future__ import annotations
+
+import json
+from importlib import resources
+from pathlib import Path
+
+from turbine.errors import ModelInputError
+
+from .outputs import read_channels, result_from_outputs
+
+__all__ = ["REFERENCE_CASES", "REFERENCE_OUTPUT_DT_S", "reference_data_dir", "reference_options",
+           "load_reference", "available_references"]
+
+REFERENCE_OUTPUT_DT_S = 0.02
+"""[s] output step of the shipped files: 25 Hz Nyquist, 20 samples per period of the 3P and
+edgewise frequencies the checks look at (0.6, 1.1 Hz); half the size of the case's 0.01 s."""
+
+REFERENCE_CASES = {
+    "steady_none": dict(device="none", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=60.0),
+    "steady_tmd": dict(device="tmd", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=60.0),
+}
+"""name -> RunOptions fields (the rest default: 12.1 rpm, shear 0.2, seed 1, dt 0.01 s)."""
+
+
+def reference_data_dir() -> Path:
+    return Path(str(resources.files("openfast_model") / "reference_data"))
+
+
+def reference_options(name: str):
+    """The RunOptions of a shipped case."""
+    from validation.runs import RunOptions
+    if name not in REFERENCE_CASES:
+        raise ModelInputError(f"OpenFAST reference {name!r} is not one of {', '.join(REFERENCE_CASES)}")
+    return RunOptions(**REFERENCE_CASES[name])
+
+
+def available_references(folder: Path | None = None) -> list[str]:
+    folder = Path(folder) if folder else reference_data_dir()
+    return [n for n in REFERENCE_CASES if (folder / f"{n}.outb").is_file() and (folder / f"{n}.json").is_file()]
+
+
+def load_reference(name: str, folder: Path | None = None, turbine_name: str | None = None):
+    """The shipped OpenFAST result of case `name` (SimulationResult, model 'openfast')."""
+    folder = Path(folder) if folder else reference_data_dir()
+    rec_path = folder / f"{name}.json"
+    if not rec_path.is_file():
+        raise ModelInputError(f"no OpenFAST reference {name!r} in {folder}")
+    rec = json.loads(rec_path.read_text())
+    if turbine_name is not None and rec.get("turbine") != turbine_name:
+        raise ModelInputError(f"{rec_path}: the OpenFAST reference is of turbine {rec.get('turbine')!r}, "
+                              f"not {turbine_name!r}")
+    if rec.get("options") != REFERENCE_CASES.get(name):
+        raise ModelInputError(f"{rec_path}: made for options {rec.get('options')}, the case is now "
+                              f"{REFERENCE_CASES.get(name)}; regenerate with scripts/openfast_references.py")
+    out = folder / f"{name}.outb"
+    return result_from_outputs(read_channels(out), rec["has_dampers"], rec["preroll_s"],
+                               params=dict(device=rec["device"], rpm=rec["rpm"], aero="openfast"),
+                               meta=dict(openfast=rec["openfast"], reference=name, preroll_s=rec["preroll_s"]),
+                               source=str(out))

@@ -1,0 +1,58 @@
+"""Regenerate the OpenFAST results shipped in openfast_model/reference_data/ from an OpenFAST
+executable (v5.0.0 built from source: see that folder's README).
+
+Run:  python scripts/openfast_references.py --openfast /path/to/openfast [NAME ...]
+Each case: its input set written as `ccatmd openfast write` writes it (outputs at
+REFERENCE_OUTPUT_DT_S), OpenFAST run on it in a temporary folder, and the output file and the
+case's options kept. Prints the wall time of each run."""
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def main(argv=None):
+    from dataclasses import replace
+
+    from openfast_model import deck_options_for, write_decks
+    from openfast_model.reference import (REFERENCE_CASES, REFERENCE_OUTPUT_DT_S, reference_data_dir,
+                                          reference_options)
+    from openfast_model.runner import find_openfast, openfast_version, run_openfast
+    from turbine import load_turbine
+    from validation.runs import build_case
+
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--openfast", default=None, help="the OpenFAST executable (default: openfast on PATH)")
+    p.add_argument("--out", default=None, help="folder for the files (default: the package's reference_data)")
+    p.add_argument("names", nargs="*", help=f"cases (default all: {', '.join(REFERENCE_CASES)})")
+    a = p.parse_args(argv)
+    exe = find_openfast(a.openfast)
+    version = openfast_version(exe)
+    out = Path(a.out) if a.out else reference_data_dir()
+    out.mkdir(parents=True, exist_ok=True)
+    tb = load_turbine()
+    for name in a.names or list(REFERENCE_CASES):
+        o = reference_options(name)
+        case, loads, _ = build_case(tb, o)
+        opt = replace(deck_options_for(case, o.wind_m_s, o.shear_exponent), output_dt_s=REFERENCE_OUTPUT_DT_S)
+        with tempfile.TemporaryDirectory(prefix=f"ccatmd-of-{name}-") as tmp:
+            fst = write_decks(case, Path(tmp), opt)
+            t0 = time.perf_counter()
+            outfile = run_openfast(fst, exe, progress=True)
+            wall = time.perf_counter() - t0
+            shutil.copyfile(outfile, out / f"{name}.outb")
+        rec = {"options": REFERENCE_CASES[name], "device": o.device, "rpm": o.rpm, "pitch_deg": loads.pitch_deg,
+               "shear_exponent": o.shear_exponent, "preroll_s": opt.preroll_s, "output_dt_s": REFERENCE_OUTPUT_DT_S,
+               "has_dampers": case.devices.has_dampers, "inputs_hash": case.inputs_hash(), "turbine": tb.name,
+               "openfast": version, "wall_s": round(wall, 1)}
+        (out / f"{name}.json").write_text(json.dumps(rec, indent=1) + "\n")
+        print(f"{name}: {wall:.0f} s, {(out / f'{name}.outb').stat().st_size / 1e6:.2f} MB", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
