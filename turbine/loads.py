@@ -27,7 +27,8 @@ from .constants import (GRAVITY_M_S2, NREL_CUT_IN_WIND_M_S, NREL_CUT_OUT_WIND_M_
                         NREL_HUB_HEIGHT_M, NREL_RATED_WIND_M_S, NREL_REGION3_PITCH_DEG,
                         RPM_TO_RAD_S)
 from .errors import ModelInputError, check_range
-from .turbulence import WindField, rotational_sample, synthesize_field
+from .turbulence import (GRID_MARGIN, SAMPLINGS, WindField, field_times, openfast_time_shift_s, rotational_sample,
+                         synthesize_field)
 
 __all__ = ["DEFAULT_SHEAR_EXPONENT", "LoadSet", "steady_pitch_deg", "make_loads", "generalized_loads", "with_pulse", "gravity_generalized", "aero_for"]
 
@@ -150,12 +151,19 @@ def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float
                dt_s: float = 0.01, rpm: float = 12.1, pitch_deg: float | None = None,
                field_: WindField | None = None, n_grid: int = 11, shear_exponent: float = DEFAULT_SHEAR_EXPONENT,
                allow_beyond_cut_out: bool = False, azimuth0_rad: float = 0.0,
-               min_wind_m_s: float | None = None) -> LoadSet:
+               min_wind_m_s: float | None = None, sampling: str = "frozen") -> LoadSet:
     """Turbulent loads on the time grid 0, dt, ..., duration (or from a given wind field).
 
     A Gaussian field at high TI can reach wind <= 0 at a station, where BEM has no meaning: that
     is an error unless min_wind_m_s is given, then the sampled wind is clipped to it and the
-    clipped fraction of samples is reported in meta['clipped_fraction']."""
+    clipped fraction of samples is reported in meta['clipped_fraction'].
+
+    sampling: how the blades read the field (turbine.turbulence.rotational_sample). 'frozen' is
+    this project's own convention; 'openfast' gives blade i what OpenFAST's blade i sees from the
+    same field as a .bts file (mirrored rotor, Taylor advection with the stations at the rotor
+    apex x = OverHang, the undeflected rotor without precone or tilt). A field synthesized here
+    for 'openfast' is longer by the advection time (W/2 - x) / U, so it differs from the frozen
+    run's field of the same seed; hub_wind is then the wind at the apex at the advected time."""
     t_wall = time.perf_counter()
     check_range("wind", wind_m_s, 0.0, None, "m/s", lo_open=True)
     op = getattr(turbine, "operating", None)
@@ -167,18 +175,25 @@ def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float
     check_range("duration", duration_s, 0.0, 1e5, "s", lo_open=True)
     check_range("dt", dt_s, 0.0, 0.1, "s", lo_open=True)
     check_range("rpm", rpm, 0.0, 20.0, "rpm")
+    if sampling not in SAMPLINGS:
+        raise ModelInputError(f"sampling = {sampling!r} is not one of {', '.join(SAMPLINGS)}")
     pitch = steady_pitch_deg(wind_m_s, turbine) if pitch_deg is None else check_range("pitch", pitch_deg, -10, 90, "deg")
     aero = aero_for(turbine)
     n = int(round(duration_s / dt_s))
     t = np.arange(n + 1) * dt_s
     omega = rpm * RPM_TO_RAD_S
+    # the undeflected stations' downwind position: the rotor apex (no precone, no tilt)
+    x_apex = float(turbine.deck.overhang_m) if sampling == "openfast" else 0.0
     if field_ is None:
-        field_ = synthesize_field(wind_m_s, ti, duration_s, seed,
+        needed = duration_s
+        if sampling == "openfast":     # the field must reach the last advected time
+            needed += float(openfast_time_shift_s(GRID_MARGIN * aero.tip_radius_m, x_apex, wind_m_s))
+        field_ = synthesize_field(wind_m_s, ti, needed, seed,
                                   hub_height_m=op.hub_height_m if op is not None else NREL_HUB_HEIGHT_M,
                                   rotor_radius_m=aero.tip_radius_m, n_grid=n_grid,
                                   shear_exponent=shear_exponent)
     t_field = time.perf_counter() - t_wall
-    wind = rotational_sample(field_, aero.r_m, t, omega, azimuth0_rad)
+    wind = rotational_sample(field_, aero.r_m, t, omega, azimuth0_rad, sampling=sampling, x_m=x_apex)
     clipped = 0.0
     if min_wind_m_s is not None and np.min(wind) < min_wind_m_s:
         check_range("min_wind", min_wind_m_s, 0.0, None, "m/s", lo_open=True)
@@ -197,11 +212,14 @@ def make_loads(turbine, wind_m_s: float, ti: float, seed: int, duration_s: float
     x = aero.span_m
     gen = generalized_loads(turbine, x, pN, pT, t, omega, azimuth0_rad)
     hub = field_.hub_series()
-    hub_t = np.interp(t, field_.t_s, hub)
+    hub_t = np.interp(field_times(field_, t, sampling, x_apex), field_.t_s, hub)
     meta = dict(wind_m_s=wind_m_s, ti=ti, seed=seed, field=field_.source, n_grid=n_grid,
                 shear_exponent=shear_exponent, field_wall_s=t_field,
                 wall_s=time.perf_counter() - t_wall,
                 cut_in_m_s=op.cut_in_wind_m_s if op is not None else NREL_CUT_IN_WIND_M_S, clipped_fraction=clipped)
+    if sampling != "frozen":           # the frozen runs' records stay as they were
+        meta.update(sampling=sampling, station_x_m=x_apex,
+                    time_shift_s=float(field_times(field_, np.zeros(1), sampling, x_apex)[0]))
     table = derivative_table(aero, float(wind.min()), float(wind.max()), omega, np.radians(pitch))
     meta["wall_s"] = time.perf_counter() - t_wall
     return LoadSet(t, x, wind, pN, pT, gen, hub_t, rpm, pitch, meta, table)

@@ -1,7 +1,8 @@
 """Longitudinal turbulence: IEC 61400-1 (Ed. 3) Kaimal spectrum and exponential coherence,
 synthesised on a grid over the rotor by the Veers (Sandia) method, and sampled by the rotating
-blade stations (rotational sampling, paper Section 5.2). A TurbSim .bts full field can be used
-instead (read with openfast_io).
+blade stations (rotational sampling, paper Section 5.2), either at frozen time on our rotor or as
+OpenFAST's InflowWind advects the field past its own rotor (docs/wind_sampling.md). A TurbSim .bts
+full field can be used instead (read with openfast_io; turbine/bts.py writes one).
 
 Veers' method: at each frequency f_k = k / T the cross-spectral matrix S(f) Coh(r_jl, f) is
 factored by Cholesky, and the Fourier amplitudes are X_k = sqrt(2 S(f_k) df) L_k exp(i theta)
@@ -22,7 +23,8 @@ import numpy as np
 from .errors import DeckError, ModelInputError, check_range
 
 __all__ = ["IEC_LAMBDA1_M", "kaimal_psd", "iec_coherence", "WindField", "synthesize_field",
-           "read_bts", "rotational_sample", "station_positions"]
+           "read_bts", "rotational_sample", "station_positions", "SAMPLINGS", "GRID_MARGIN",
+           "openfast_time_shift_s", "field_times"]
 
 IEC_LAMBDA1_M = 42.0
 """IEC 61400-1 Ed. 3, 6.3: longitudinal turbulence scale parameter, 0.7 z_hub capped at 42 m
@@ -30,6 +32,11 @@ for z_hub >= 60 m (NREL 5 MW: 90 m). Integral scale L_u = 8.1 Lambda_1, coherenc
 L_c = 8.1 Lambda_1 (Annex B)."""
 IEC_SHEAR_EXPONENT = 0.2
 """IEC 61400-1 normal wind profile exponent."""
+SAMPLINGS = ("frozen", "openfast")
+"""How rotational_sample reads the field: 'frozen' (this project's own convention) or 'openfast'
+(what InflowWind gives ElastoDyn's blades from a non-periodic TurbSim field; docs/wind_sampling.md)."""
+GRID_MARGIN = 1.02
+"""synthesize_field's grid half-width over the rotor radius."""
 
 
 def kaimal_psd(f, mean_wind_m_s: float, sigma_m_s: float, lambda1_m: float = IEC_LAMBDA1_M):
@@ -83,7 +90,7 @@ def synthesize_field(mean_wind_m_s: float, turbulence_intensity: float, duration
     check_range("turbulence dt", dt_s, 0.0, 1.0, "s", lo_open=True)
     n_t = int(np.ceil(duration_s / dt_s)) + 1
     n_t += n_t % 2                       # even length for the real FFT
-    half = rotor_radius_m * 1.02
+    half = rotor_radius_m * GRID_MARGIN
     y = np.linspace(-half, half, n_grid)
     z = hub_height_m + np.linspace(-half, half, n_grid)
     if z[0] <= 0:
@@ -155,9 +162,14 @@ def read_bts(path) -> WindField:
                      u, float(ts["zRef"]), float(ts["uRef"]), "bts:" + os.path.basename(path))
 
 
-def station_positions(r_m: np.ndarray, azimuth_rad: np.ndarray, hub_height_m: float):
-    """(y, z) of stations at distance r from the axis for azimuths psi (0 = up), shapes (n_t, n_b, n_s)."""
+def station_positions(r_m: np.ndarray, azimuth_rad: np.ndarray, hub_height_m: float, sampling: str = "frozen"):
+    """(y, z) of stations at distance r from the axis for azimuths psi (0 = up), shapes (n_t, n_b, n_s):
+    y = +r sin psi on our rotor (sampling 'frozen'), -r sin psi on OpenFAST's ('openfast')."""
     s, c = np.sin(azimuth_rad)[..., None], np.cos(azimuth_rad)[..., None]
+    if sampling == "openfast":
+        s = -s
+    elif sampling != "frozen":
+        raise ModelInputError(f"sampling = {sampling!r} is not one of {', '.join(SAMPLINGS)}")
     return r_m * s, hub_height_m + r_m * c
 
 
@@ -197,18 +209,27 @@ def _take(u, it, iy, iz):
     return u[it, iy, iz]
 
 
+def openfast_time_shift_s(half_width_m: float, x_m, mean_wind_m_s: float):
+    """InflowWind's Taylor shift [s] for a non-periodic TurbSim field: a point at downwind
+    position x [m] reads the field's slice at T = t + (W/2 - x) / U, with W/2 [m] half the grid's
+    y-width (the field starts half a width ahead of the tower) and U [m/s] the file's mean wind."""
+    return (half_width_m - np.asarray(x_m, dtype=float)) / mean_wind_m_s
+
+
 @nb.njit(cache=True)
-def _sample_rotating(u, y0, dy, z0, dz, t0, dtf, r, t, omega, psi0, n_blades, hub, out):
+def _sample_rotating(u, y0, dy, z0, dz, t0, dtf, r, t, omega, psi0, n_blades, hub, t_shift, y_sign, out):
     n_t, n_b, n_s = out.shape
     nt_f, ny, nz = u.shape
     for k in range(n_t):
-        ft = (t[k] - t0) / dtf
-        it = min(int(ft), nt_f - 2)
-        wt = ft - it
         for b in range(n_b):
             psi = omega * t[k] + psi0 + 2.0 * np.pi * b / n_blades
-            sp, cp = np.sin(psi), np.cos(psi)
+            sp, cp = y_sign * np.sin(psi), np.cos(psi)
             for s_ in range(n_s):
+                # t_shift = 0, y_sign = 1 (frozen) leave every operation exact: the numbers of the
+                # frozen sampling are those of the kernel without them
+                ft = (t[k] + t_shift[s_] - t0) / dtf
+                it = min(int(ft), nt_f - 2)
+                wt = ft - it
                 fy = (r[s_] * sp - y0) / dy
                 fz = (hub + r[s_] * cp - z0) / dz
                 iy = min(int(fy), ny - 2)
@@ -222,27 +243,82 @@ def _sample_rotating(u, y0, dy, z0, dz, t0, dtf, r, t, omega, psi0, n_blades, hu
                 out[k, b, s_] = acc
 
 
+def _check_sampling(field: WindField, sampling: str) -> None:
+    if sampling not in SAMPLINGS:
+        raise ModelInputError(f"sampling = {sampling!r} is not one of {', '.join(SAMPLINGS)}")
+    if sampling == "openfast":
+        width = field.y_m[-1] - field.y_m[0]
+        if abs(field.y_m[0] + field.y_m[-1]) > 1e-6 * width:
+            raise ModelInputError(f"sampling = 'openfast' needs a wind field centred in y (OpenFAST's is); "
+                                  f"this one spans {field.y_m[0]:g}..{field.y_m[-1]:g} m")
+        if not field.mean_wind_m_s > 0:
+            raise ModelInputError(f"sampling = 'openfast' needs the field's mean wind > 0 (the Taylor "
+                                  f"advection speed), not {field.mean_wind_m_s:g} m/s")
+
+
+def field_times(field: WindField, t: np.ndarray, sampling: str = "frozen", x_m=0.0) -> np.ndarray:
+    """The field times [s] a station at downwind position x [m] reads at times t [s]: t itself
+    (frozen), t + (W/2 - x) / U (openfast); shape (n_t,) + shape of x for openfast."""
+    _check_sampling(field, sampling)
+    t = np.asarray(t, dtype=float)
+    if sampling == "frozen":
+        return t
+    shift = openfast_time_shift_s(0.5 * (field.y_m[-1] - field.y_m[0]), x_m, field.mean_wind_m_s)
+    return t.reshape(t.shape + (1,) * np.ndim(shift)) + shift
+
+
 def rotational_sample(field: WindField, r_m: np.ndarray, t: np.ndarray, omega_rad_s: float,
-                      azimuth0_rad: float = 0.0, n_blades: int = 3) -> np.ndarray:
+                      azimuth0_rad: float = 0.0, n_blades: int = 3, sampling: str = "frozen",
+                      x_m=0.0) -> np.ndarray:
     """Wind seen by each blade station as the rotor turns: (n_t, n_blades, n_station) [m/s].
 
-    Blade i at azimuth Omega t + psi0 + 2 pi i / 3 (0 = up); the field is taken at the same
-    instant (frozen-time interpolation, no Taylor advection); bilinear in space, linear in time.
+    Blade i at azimuth psi_i = Omega t + psi0 + 2 pi i / n_blades (0 = up); linear in time,
+    bilinear in space.
+    - sampling='frozen': blade i at y = +r sin psi_i (our rotor, turning from +Z toward +Y),
+      the field read at T = t (frozen time, no advection); x_m unused.
+    - sampling='openfast': what OpenFAST's blade i sees, carried by our blade i. OpenFAST's rotor
+      turns the other way (from +Z toward -Y), so its blade i at the same azimuth psi_i sits at
+      y = -r sin psi_i; and InflowWind advects a non-periodic TurbSim field past the rotor, so a
+      station at downwind position x_m [m] (scalar or per station) reads T = t + (W/2 - x) / U.
+      Same index, same azimuth: our rotor is OpenFAST's mirrored in y, so a blade's azimuth (and
+      with it gravity's g sin psi_i on it, and the order in which the blades pass a point) is the
+      same in both models, and our blade i carries what OpenFAST's blade i carries; only lateral
+      quantities (Y, side-to-side) change sign between the two models.
     """
     r_m = np.asarray(r_m, dtype=float)
+    t = np.asarray(t, dtype=float)
+    _check_sampling(field, sampling)
     rmax = float(np.max(r_m))
     if (rmax > -field.y_m[0] + 1e-6 or rmax > field.y_m[-1] + 1e-6 or field.hub_height_m - rmax < field.z_m[0] - 1e-6
             or field.hub_height_m + rmax > field.z_m[-1] + 1e-6):
         raise ModelInputError("wind field grid does not cover the rotor "
                               f"(y {field.y_m[0]:g}..{field.y_m[-1]:g} m, z {field.z_m[0]:g}..{field.z_m[-1]:g} m, "
                               f"rotor radius {rmax:g} m at hub height {field.hub_height_m:g} m)")
-    if t[-1] > field.t_s[-1] + 1e-9:
-        raise ModelInputError(f"wind field lasts {field.t_s[-1]:g} s, the run needs {t[-1]:g} s")
+    if sampling == "frozen":
+        if t[-1] > field.t_s[-1] + 1e-9:
+            raise ModelInputError(f"wind field lasts {field.t_s[-1]:g} s, the run needs {t[-1]:g} s")
+        t_shift = np.zeros(r_m.size)
+    else:
+        t_shift = np.ascontiguousarray(np.broadcast_to(field_times(field, np.zeros(1), sampling, x_m).ravel(),
+                                                       r_m.shape), dtype=float)
+        _check_shifted_times(field, t, t_shift, x_m)
     if not (np.allclose(np.diff(field.y_m), field.y_m[1] - field.y_m[0])
             and np.allclose(np.diff(field.z_m), field.z_m[1] - field.z_m[0])):
         raise ModelInputError("wind field grid must be uniform")
     out = np.empty((t.size, n_blades, r_m.size))
     _sample_rotating(np.ascontiguousarray(field.u, dtype=np.float64), field.y_m[0], field.y_m[1] - field.y_m[0],
                      field.z_m[0], field.z_m[1] - field.z_m[0], field.t_s[0], field.dt_s, r_m,
-                     np.asarray(t, dtype=float), omega_rad_s, azimuth0_rad, n_blades, field.hub_height_m, out)
+                     t, omega_rad_s, azimuth0_rad, n_blades, field.hub_height_m, t_shift,
+                     -1.0 if sampling == "openfast" else 1.0, out)
     return out
+
+
+def _check_shifted_times(field: WindField, t: np.ndarray, t_shift: np.ndarray, x_m) -> None:
+    lo, hi = float(t[0] + t_shift.min()), float(t[-1] + t_shift.max())
+    if lo < field.t_s[0] - 1e-9 or hi > field.t_s[-1] + 1e-9:
+        x = np.asarray(x_m, dtype=float)
+        raise ModelInputError(
+            f"wind field lasts {field.t_s[0]:g}..{field.t_s[-1]:g} s, the run needs {lo:g}..{hi:g} s: "
+            f"its {t[0]:g}..{t[-1]:g} s advected as OpenFAST does, T = t + (W/2 - x) / U with "
+            f"W/2 = {0.5 * (field.y_m[-1] - field.y_m[0]):g} m, x = {x.min():g} m, U = {field.mean_wind_m_s:g} m/s "
+            f"(+{t_shift.max():g} s)")
