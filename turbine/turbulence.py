@@ -212,7 +212,8 @@ def _take(u, it, iy, iz):
 def openfast_time_shift_s(half_width_m: float, x_m, mean_wind_m_s: float):
     """InflowWind's Taylor shift [s] for a non-periodic TurbSim field: a point at downwind
     position x [m] reads the field's slice at T = t + (W/2 - x) / U, with W/2 [m] half the grid's
-    y-width (the field starts half a width ahead of the tower) and U [m/s] the file's mean wind."""
+    y-width (at t = 0 the slice T = 0 is half a width downwind of the tower) and U [m/s] the
+    file's mean wind (its header's uRef)."""
     return (half_width_m - np.asarray(x_m, dtype=float)) / mean_wind_m_s
 
 
