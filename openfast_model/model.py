@@ -12,7 +12,7 @@ from pathlib import Path
 from .decks import OpenFASTDeckOptions, write_decks
 from .outputs import read_channels, result_from_outputs
 
-__all__ = ["OpenFASTOptions", "simulate", "deck_options_for"]
+__all__ = ["OpenFASTOptions", "simulate", "deck_options_for", "apex_height_m"]
 
 
 @dataclass(frozen=True)
@@ -25,13 +25,18 @@ class OpenFASTOptions:
 
 def deck_options_for(case, wind_m_s: float, shear_exponent: float, bts: str | None = None,
                      preroll_s: float | None = None) -> OpenFASTDeckOptions:
-    """The deck options of a case: the steady wind of our loads (or the .bts file), the power
-    law about the turbine's hub height as our loads have it."""
-    op = getattr(case.turbine, "operating", None)
-    hub = op.hub_height_m if op is not None else 90.0
+    """The deck options of a case: the steady wind of our loads (or the .bts file). The power
+    law is referred to the rotor apex's height in OpenFAST (with no tilt: TowerHt + Twr2Shft,
+    89.56 m for the NREL 5 MW, where our loads put the hub at its report's 90 m): each station at
+    height h above the apex then sees the wind ours sees at h above our hub, to 0.05 %."""
     kw = {} if preroll_s is None else {"preroll_s": preroll_s}
     return OpenFASTDeckOptions(wind_file=bts, steady_wind_m_s=None if bts else wind_m_s,
-                               shear_exponent=shear_exponent, hub_height_m=hub, **kw)
+                               shear_exponent=shear_exponent, hub_height_m=apex_height_m(case.turbine), **kw)
+
+
+def apex_height_m(turbine) -> float:
+    """[m] the rotor apex above the ground in the written deck (shaft tilt 0)."""
+    return float(turbine.deck.tower_height_m + turbine.deck.twr2shft_m)
 
 
 def simulate(case, options: OpenFASTOptions):

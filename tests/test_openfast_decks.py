@@ -66,7 +66,8 @@ def test_inflow_is_the_steady_power_law_of_our_loads(written):
     _, v = written
     iw = v["InflowWind"]
     assert iw["WindType"] == 1 and iw["HWindSpeed"] == 12.0 and iw["PLExp"] == pytest.approx(0.2)
-    assert iw["RefHt"] == pytest.approx(90.0)
+    # referred to the written rotor apex (87.6 m tower + 1.96256 m to the shaft, no tilt)
+    assert iw["RefHt"] == pytest.approx(87.6 + 1.96256)
 
 
 def test_the_stcs_carry_our_tmds(written, nrel):

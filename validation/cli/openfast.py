@@ -63,31 +63,30 @@ def _empty_target(path: Path) -> Path:
 
 
 def run_write(args) -> tuple[int, dict]:
-    from openfast_model import deck_options_for, write_decks
+    from openfast_model import write_decks
     from openfast_model.decks import PREROLL_S
     from turbine.errors import check_range
-    from validation.runs import build_case
+    from validation.openfast_cases import openfast_case
     out = _empty_target(Path(args.out))
     if args.device in ("atmd", "ccatmd"):
         raise ModelInputError(f"--device {args.device}: OpenFAST drives an active structural controller only from an "
                               "external Bladed-style controller library (StC_CMODE 5), which ccatmd does not build; "
                               "openfast write takes --device none or tmd")
     preroll = PREROLL_S if args.preroll is None else check_range("--preroll", args.preroll, 0.0, 600.0, "s")
-    if args.ti > 0:
-        raise ModelInputError(f"--ti {args.ti:g}: openfast write takes steady wind (--ti 0) here; the turbulent "
-                              "field needs the .bts writer")
     tb = options.turbine_from(args)
     o = options.run_options(args, shear_exponent=options.shear(args))
-    case, loads, _ = build_case(tb, o)
-    deck_opt = deck_options_for(case, o.wind_m_s, o.shear_exponent, preroll_s=preroll)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.resolve().parent))
     try:
+        case, loads, _, deck_opt = openfast_case(tb, o, tmp, preroll)
         fst = write_decks(case, tmp, deck_opt)
         record = {"device": o.device, "wind_m_s": o.wind_m_s, "ti": o.ti, "seed": o.seed, "rpm": o.rpm,
                   "pitch_deg": loads.pitch_deg, "shear_exponent": o.shear_exponent, "duration_s": o.duration_s,
                   "dt_s": o.dt_s, "preroll_s": preroll, "has_dampers": case.devices.has_dampers,
                   "inputs_hash": case.inputs_hash(), "turbine": tb.name, "fst": fst.name}
         (tmp / CASE_FILE).write_text(json.dumps(record, indent=1) + "\n")
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o777 & ~umask)       # mkdtemp makes it private; the folder is the user's
         if out.exists():
             out.rmdir()
         os.replace(tmp, out)
