@@ -9,6 +9,7 @@ held during it) and lowered by the height difference; reading that file back and
 two shifts gives our models the very numbers OpenFAST decodes."""
 from __future__ import annotations
 
+import struct
 from dataclasses import replace
 from pathlib import Path
 
@@ -23,7 +24,7 @@ __all__ = ["write_openfast_field", "field_as_our_loads_read_it"]
 
 def _preroll_steps(field: WindField, preroll_s: float) -> int:
     n = int(round(preroll_s / field.dt_s))
-    if abs(n * field.dt_s - preroll_s) > 1e-9:
+    if abs(n * field.dt_s - preroll_s) > 1e-6:
         raise ModelInputError(f"pre-roll {preroll_s:g} s is not a whole number of the field's step {field.dt_s:g} s")
     return n
 
@@ -41,6 +42,11 @@ def write_openfast_field(field: WindField, path, preroll_s: float, apex_height_m
 def field_as_our_loads_read_it(path, preroll_s: float, hub_height_m: float) -> WindField:
     """The .bts written by write_openfast_field, read back, on our time and height axes."""
     f = read_bts(path)
-    n = _preroll_steps(f, preroll_s)
+    # the time step as InflowWind takes it: the header's single-precision value (the reader's
+    # times are rounded to 1e-8 s, which would drift by 1e-4 s over 600 s)
+    with open(path, "rb") as fh:
+        fh.seek(18)
+        dt = float(struct.unpack("<3f", fh.read(12))[2])
+    n = _preroll_steps(replace(f, t_s=np.arange(f.t_s.size) * dt), preroll_s)
     dz = hub_height_m - f.hub_height_m
-    return replace(f, t_s=f.t_s[n:] - f.t_s[n], u=f.u[n:], z_m=f.z_m + dz, hub_height_m=hub_height_m)
+    return replace(f, t_s=np.arange(f.t_s.size - n) * dt, u=f.u[n:], z_m=f.z_m + dz, hub_height_m=hub_height_m)

@@ -100,3 +100,51 @@ def test_a_missing_executable_is_exit_2(written, capsys, monkeypatch):
     monkeypatch.delenv("CCATMD_OPENFAST", raising=False)
     assert main(["openfast", "run", str(out)]) == 2
     assert "OpenFAST executable" in capsys.readouterr().err
+
+
+def test_a_turbulent_case_gives_our_blades_the_wind_openfasts_blades_read(tmp_path, nrel):
+    """The .bts in the input set, decoded independently (openfast_io) and sampled where and when
+    InflowWind samples it for OpenFAST's blade i (its time t + pre-roll, y = -r sin psi, z =
+    apex + r cos psi, slice T = t_OF + (W/2 - x)/U), equals what our loads give our blade i."""
+    from openfast_io.turbsim_file import TurbSimFile
+    from turbine.loads import aero_for
+    from validation.openfast_cases import WIND_FILE, openfast_case
+    from validation.runs import RunOptions
+    o = RunOptions(device="none", wind_m_s=12.0, ti=0.1, seed=3, pitch_deg=0.0, duration_s=20.0)
+    case, loads, _, deck = openfast_case(nrel, o, tmp_path, preroll_s=5.0)
+    assert deck.wind_file == WIND_FILE and (tmp_path / WIND_FILE).is_file()
+    ts = TurbSimFile(str(tmp_path / WIND_FILE))
+    u = np.asarray(ts["u"][0], float)                       # (nt, ny, nz)
+    y, z = np.asarray(ts["y"], float), np.asarray(ts["z"], float)
+    import struct
+    with open(tmp_path / WIND_FILE, "rb") as fh:      # InflowWind's DTime: the header's float32
+        fh.seek(18)
+        dt_file = float(struct.unpack("<3f", fh.read(12))[2])
+    tt = np.arange(u.shape[0]) * dt_file
+    apex = nrel.deck.tower_height_m + nrel.deck.twr2shft_m
+    assert float(ts["zRef"]) == pytest.approx(apex, abs=1e-4)
+    r = aero_for(nrel).r_m
+    om = 12.1 * 2 * np.pi / 60
+    half_width = 0.5 * (y[-1] - y[0])
+    rng = np.random.default_rng(0)
+    for k in rng.integers(0, loads.t.size, 25):
+        t_of = loads.t[k] + 5.0
+        T = t_of + (half_width - nrel.deck.overhang_m) / float(ts["uRef"])
+        for b in range(3):
+            psi = om * loads.t[k] + 2 * np.pi * b / 3
+            for s in (3, 10, r.size - 2):
+                yy, zz = -r[s] * np.sin(psi), apex + r[s] * np.cos(psi)
+                # bilinear in (y, z), linear in time, on the file's own grid
+                it = int((T - tt[0]) // (tt[1] - tt[0]))
+                wt = (T - tt[it]) / (tt[1] - tt[0])
+                iy = int((yy - y[0]) // (y[1] - y[0]))
+                wy = (yy - y[iy]) / (y[1] - y[0])
+                iz = int((zz - z[0]) // (z[1] - z[0]))
+                wz = (zz - z[iz]) / (z[1] - z[0])
+                val = 0.0
+                for d, w in ((0, 1 - wt), (1, wt)):
+                    val += w * ((1 - wy) * (1 - wz) * u[it + d, iy, iz] + wy * (1 - wz) * u[it + d, iy + 1, iz]
+                                + (1 - wy) * wz * u[it + d, iy, iz + 1] + wy * wz * u[it + d, iy + 1, iz + 1])
+                # the file's header is single precision: the apex height (1e-6 m) and the
+                # pre-roll's slices (n dt = 5 s + 7e-8 s) leave ~1e-6 m/s, 0.5 % of its wind step
+                assert loads.wind[k, b, s] == pytest.approx(val, abs=1e-5)
