@@ -52,6 +52,7 @@ class OpenFASTDeckOptions:
     preroll_s: float = PREROLL_S
     dt_s: float = GLUE_DT_S
     wind_file: str | None = None      # a .bts beside the .fst (InflowWind full field); None: steady wind
+    wind_source: str | None = None    # where that .bts is, when not already in the folder (copied there)
     steady_wind_m_s: float | None = None
     shear_exponent: float = 0.0
     hub_height_m: float = 90.0        # InflowWind's reference height of the power law
@@ -276,6 +277,11 @@ def write_decks(case, folder, opt: OpenFASTDeckOptions) -> Path:
         b, n = case.devices.blade[0], case.devices.nacelle
         fst_vt["BStC"] = [_stc(b.mass_kg, b.stiffness_n_m, b.damping_n_s_m, b.stroke_limit_m, (0.0, 0.0, b.location_m))]
         fst_vt["NStC"] = [_stc(n.mass_kg, n.stiffness_n_m, n.damping_n_s_m, n.stroke_limit_m, (0.0, 0.0, 0.0))]
+    if opt.wind_file and opt.wind_source:
+        if not Path(opt.wind_source).is_file():
+            raise ModelInputError(f"wind field {opt.wind_source} does not exist")
+        if Path(opt.wind_source).resolve() != (folder / opt.wind_file).resolve():
+            shutil.copyfile(opt.wind_source, folder / opt.wind_file)
     blade_src = Path(tb.deck.blades[0].path)
     tower_src = Path(tb.deck.tower.path)
     shutil.copyfile(blade_src, folder / ed["BldFile1"])

@@ -14,7 +14,7 @@ from turbine.errors import ModelInputError
 
 from .outputs import read_channels, result_from_outputs
 
-__all__ = ["REFERENCE_CASES", "REFERENCE_OUTPUT_DT_S", "reference_data_dir", "reference_options",
+__all__ = ["REFERENCE_CASES", "SETTLE_S", "REFERENCE_OUTPUT_DT_S", "reference_data_dir", "reference_options",
            "load_reference", "available_references"]
 
 REFERENCE_OUTPUT_DT_S = 0.02
@@ -22,10 +22,16 @@ REFERENCE_OUTPUT_DT_S = 0.02
 edgewise frequencies the checks look at (0.6, 1.1 Hz); half the size of the case's 0.01 s."""
 
 REFERENCE_CASES = {
-    "steady_none": dict(device="none", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=60.0),
-    "steady_tmd": dict(device="tmd", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=60.0),
+    "steady_none": dict(device="none", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=90.0, aero="two-way"),
+    "steady_tmd": dict(device="tmd", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=90.0, aero="two-way"),
 }
-"""name -> RunOptions fields (the rest default: 12.1 rpm, shear 0.2, seed 1, dt 0.01 s)."""
+"""name -> RunOptions fields (the rest default: 12.1 rpm, shear 0.2, seed 1, dt 0.01 s). Our
+models run them with two-way aerodynamics, the closest to AeroDyn's coupled BEM."""
+
+SETTLE_S = {"steady_none": 30.0, "steady_tmd": 30.0}
+"""[s] the start of each record the statistics skip: our reduced model starts from its static
+equilibrium, not from the periodic steady state; the in-plane mode's transient (two-way
+damping about 2 %, 1/(zeta omega) = 7 s) is below 2 % of its start after 30 s."""
 
 
 def reference_data_dir() -> Path:

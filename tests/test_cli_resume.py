@@ -68,7 +68,7 @@ from dataclasses import replace
 from validation.checks import ValidationPlan
 import validation.cli.options as options
 SMALL = ValidationPlan(duration_s=4.0, cases=("none",), constant_tension_case=None, campbell_rpm=(0.0, 12.1),
-                       multibody_campbell_rpm=(0.0, 12.1), two_way=False, formulations=False)
+                       multibody_campbell_rpm=(0.0, 12.1), two_way=False, formulations=False, openfast_cases=())
 ValidationPlan.quick = classmethod(lambda cls: SMALL)
 full_options = options.multibody_options
 options.multibody_options = lambda args, progress=False: replace(full_options(args, progress), spin_up_s=4.0,

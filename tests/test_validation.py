@@ -13,11 +13,12 @@ from validation.recording import read_scalars, record_runs, validation_blueprint
 # both aerodynamics and every family of checks but the floating-frame blade's (its checks:
 # tests/test_checks_formulations.py; its physics: tests/test_ffrf.py)
 SHORT = ValidationPlan(duration_s=8.0, cases=("none", "ccatmd200"), constant_tension_case=None,
-                       campbell_rpm=(0.0, 12.1), multibody_campbell_rpm=(0.0, 12.1), formulations=False)
+                       campbell_rpm=(0.0, 12.1), multibody_campbell_rpm=(0.0, 12.1), formulations=False,
+                       openfast_cases=())
 MB = MultibodyOptions(spin_up_s=4.0, settle_s=4.0)
 # the smallest plan: one case, one-way (the command's path, kept runs and resume)
 TINY = ValidationPlan(duration_s=4.0, cases=("none",), constant_tension_case=None, campbell_rpm=(0.0, 12.1),
-                      multibody_campbell_rpm=(0.0, 12.1), two_way=False, formulations=False)
+                      multibody_campbell_rpm=(0.0, 12.1), two_way=False, formulations=False, openfast_cases=())
 
 
 @pytest.fixture(scope="module")

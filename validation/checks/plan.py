@@ -37,6 +37,8 @@ class ValidationPlan:
     formulations: bool = True       # the floating-frame blade against the geometrically exact one
     shear_exponent: float = DEFAULT_SHEAR_EXPONENT   # power-law shear of the mean wind (0: uniform)
     bands: dict | None = None       # frequency bands (bands_for); set by run_validation
+    openfast_cases: tuple = ("steady_none", "steady_tmd")   # the OpenFAST cases compared (openfast_model/reference.py)
+    openfast_executable: str | None = None                 # rerun them with this OpenFAST; None: the shipped results
 
     @classmethod
     def quick(cls):
@@ -60,6 +62,8 @@ def plan_for_turbine(turbine, plan: ValidationPlan) -> ValidationPlan:
         scale = plan.rpm / 12.1
         plan = replace(plan, campbell_rpm=tuple(round(r * scale, 3) for r in plan.campbell_rpm),
                        multibody_campbell_rpm=tuple(round(r * scale, 3) for r in plan.multibody_campbell_rpm))
+        if not plan.openfast_executable:     # the shipped OpenFAST results are the NREL 5 MW's
+            plan = replace(plan, openfast_cases=())
     return replace(plan, bands=bands_for(turbine, plan.rpm))
 
 

@@ -20,6 +20,7 @@ from .formulations import formulation_checks
 from .frequencies import (campbell_table, deck_mode_shapes_finding, frequency_checks, frequency_gap_finding,
                           frequency_table, not_the_papers_finding, reduced_multiblade)
 from .metrics import response_metrics
+from .openfast_runs import openfast_jobs, openfast_section
 from .plan import (ValidationPlan, case_options, formulation_cases, mark_indicative, multibody_jobs,
                    plan_for_turbine)
 from .responses import response_family
@@ -107,6 +108,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
              for label in plan.cases}
     decays = decay_cases(turbine, plan) if plan.two_way else None
     jobs = multibody_jobs(turbine, plan, built, mbo, decays, progress=verbose and workers <= 1 and not scheduler)
+    of_built = openfast_jobs(turbine, plan, mbo, jobs)
     _log(f"{len(jobs)} multibody runs ({plan.duration_s:g} s cases, free decays, eigenvalues) on "
          f"{'the scheduler at ' + scheduler if scheduler else f'{max(workers, 1)} worker(s)'}", verbose)
     mb_out = run_jobs(jobs, workers, progress=verbose, label="multibody", scheduler=scheduler, run_store=run_store,
@@ -135,6 +137,10 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         c, f, cal = _case_families(label, case, runs[label], metrics[label], plan)
         checks, findings, calibrations = checks + c, findings + f, calibrations + cal
 
+    # ---- against OpenFAST -------------------------------------------------------------------
+    of_checks, of_runs, of_metrics = openfast_section(turbine, plan, of_built, mb_out)
+    checks += of_checks
+
     # ---- control effectiveness, two-way damping, detuning, formulations -------------------
     if "none" in metrics:
         checks += reduction_checks(metrics)
@@ -162,6 +168,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     return dict(checks=checks, findings=findings, calibrations=calibrations, detuning=detuning, frequencies=freqs,
                 campbell=campbell, metrics=metrics, damping=damping, formulation=formulation,
                 multibody_sections=freqs["multibody"]["parked"].get("sections"),
-                reduced_blade=turbine.blade_description(), runs=runs, loads=loads,
+                reduced_blade=turbine.blade_description(), runs=runs, loads=loads, openfast_runs=of_runs,
+                openfast_metrics=of_metrics,
                 passed=all(c.passed or c.indicative for c in checks), wall_s=time.perf_counter() - t_start,
                 plan=asdict(plan), n_elements=mbo.n_elements, workers=max(workers, 1))

@@ -29,6 +29,9 @@ def add_parser(sub) -> None:
     options.add_seed(p)
     g = p.add_argument_group("wind and aerodynamics")
     options.add_shear(g)
+    p.add_argument("--openfast", default=None, metavar="PATH",
+                   help="rerun the OpenFAST cases with this executable (v5.0.0) instead of reading the shipped "
+                        "results (docs/openfast.md)")
     # the geometrically exact blade is the reference; validate runs the floating-frame one itself
     options.add_multibody(p, blade=False)
     options.add_run_store(p, out="ccatmd-validate", resume=False)
@@ -67,6 +70,9 @@ def run(args) -> tuple[int, dict]:
     if args.duration is not None:
         plan = replace(plan, duration_s=check_range("--duration", args.duration, 10.0, 3600.0, "s"))
     plan = replace(plan, seed=options.seed(args), rpm=options.rotor_speed(args), shear_exponent=options.shear(args))
+    if args.openfast:
+        from openfast_model.runner import find_openfast
+        plan = replace(plan, openfast_executable=str(find_openfast(args.openfast)))
     mbo = options.multibody_options(args)
     tb = options.turbine_from(args)
     workers = options.workers(args)
