@@ -51,7 +51,7 @@ def _reads(fn, seen) -> set:
 
 def test_every_subcommand_is_there():
     assert set(PARSERS) == {"frequencies", "matrices", "bem", "loads", "simulate", "stability", "validate", "paper",
-                            "sweep", "view"}
+                            "sweep", "openfast write", "openfast run", "view"}
 
 
 @pytest.mark.parametrize("name", sorted(PARSERS))

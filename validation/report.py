@@ -134,6 +134,27 @@ def aero_lines(v: dict) -> list:
     return out
 
 
+def openfast_lines(v: dict) -> list:
+    """Our two models beside OpenFAST (the shipped results or a rerun), blade tip statistics."""
+    ms = v.get("openfast_metrics") or {}
+    if not ms:
+        return []
+    out = ["", "## Against OpenFAST (tip: mean of the three blades; 1P amplitude and phase of blade 1)", "",
+           "| case | model | in-plane mean [m] | in-plane 1P [m] | phase [deg] | out-of-plane mean [m] | "
+           "out-of-plane 1P [m] | phase [deg] | damper 1P stroke [m] |", "|---|---|---|---|---|---|---|---|---|"]
+    for label, by_model in ms.items():
+        for model, m in by_model.items():
+            a, b = m["in_plane"], m["out_of_plane"]
+            out.append(f"| {label} | {model} | {a['mean']:+.4f} | {a['amp_1p']:.4f} | {a['phase_1p_deg']:+.1f} | "
+                       f"{b['mean']:+.4f} | {b['amp_1p']:.4f} | {b['phase_1p_deg']:+.1f} | "
+                       f"{_fmt(m['stroke']['amp_1p']) if 'stroke' in m else '-'} |")
+    of = next((r["openfast"] for r in (v.get("openfast_runs") or {}).values() if "openfast" in r), None)
+    if of is not None:
+        out += ["", f"OpenFAST: {of.meta.get('openfast', '?')}, "
+                    f"{'rerun here' if 'reference' not in of.meta else 'the results shipped with the package'}."]
+    return out
+
+
 def calibration_table(cals) -> str:
     rows = ["| calibrated quantity | value | target | how |", "|---|---|---|---|"]
     for c in cals:
@@ -207,6 +228,7 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
             out.append(f"| {label} | {stat} | {r['reduced']:.1f} | {r['multibody']:.1f} | "
                        f"{_fmt(r.get('reduced_paper_cable'))} |")
     out += aero_lines(v)
+    out += openfast_lines(v)
     if figures:
         out += ["", "## Figures", ""]
         for cap, path in figures.items():

@@ -49,10 +49,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def subcommand_parsers(parser: argparse.ArgumentParser | None = None) -> dict[str, argparse.ArgumentParser]:
-    """The parser of each subcommand, by name."""
+    """The parser of each subcommand, by name; a subcommand with actions of its own (openfast)
+    gives one entry per action ('openfast write')."""
     parser = parser or build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    return dict(sub.choices)
+    out = {}
+    for name, p in sub.choices.items():
+        nested = next((a for a in p._actions if isinstance(a, argparse._SubParsersAction)), None)
+        if nested is None:
+            out[name] = p
+        else:
+            out.update({f"{name} {action}": q for action, q in nested.choices.items()})
+    return out
 
 
 def arguments(parser: argparse.ArgumentParser) -> list[argparse.Action]:
