@@ -168,13 +168,14 @@ def _inflow(opt: OpenFASTDeckOptions) -> dict:
 
 def _servodyn(has_dampers: bool) -> dict:
     """No pitch, torque, yaw or brake control (the rotor speed is fixed); the StCs only."""
-    sd = {k: 0 for k in ("PCMode", "VSContrl", "GenModel", "HSSBrMode", "YCMode", "AfCmode", "CCmode")}
+    sd = {k: 0 for k in ("PCMode", "VSContrl", "HSSBrMode", "YCMode", "AfCmode", "CCmode")}
+    sd["GenModel"] = 1           # unused with the generator DOF off, but ServoDyn wants 1, 2 or 3
     sd.update(Echo=False, DT="default", TPCOn=9999.9, GenEff=100.0, GenTiStr=True, GenTiStp=True, SpdGenOn=9999.9,
               TimGenOn=0.0, TimGenOf=9999.9, VS_RtGnSp=9999.9, VS_RtTq=9999.9, VS_Rgn2K=9999.9, VS_SlPc=9999.9,
               SIG_SlPc=9999.9, SIG_SySp=9999.9, SIG_RtTq=9999.9, SIG_PORt=9999.9, TEC_Freq=9999.9, TEC_NPol=0,
               TEC_SRes=9999.9, TEC_RRes=9999.9, TEC_VLL=9999.9, TEC_SLR=9999.9, TEC_RLR=9999.9, TEC_MR=9999.9,
               THSSBrDp=9999.9, HSSBrDT=9999.9, HSSBrTqF=9999.9, TYCOn=9999.9, YawNeut=0.0, YawSpr=0.0, YawDamp=0.0,
-              TYawManS=9999.9, YawManRat=0.0, NacYawF=0.0, AfC_Mean=0.0, AfC_Amp=0.0, AfC_Phase=0.0,
+              TYawManS=9999.9, YawManRat=2.0, NacYawF=0.0, AfC_Mean=0.0, AfC_Amp=0.0, AfC_Phase=0.0,
               NumBStC=1 if has_dampers else 0, BStCfiles=[f"{ROOT_NAME}_BStC.dat"] if has_dampers else [],
               NumNStC=1 if has_dampers else 0, NStCfiles=[f"{ROOT_NAME}_NStC.dat"] if has_dampers else [],
               NumTStC=0, TStCfiles=[], NumSStC=0, SStCfiles=[],
@@ -184,7 +185,7 @@ def _servodyn(has_dampers: bool) -> dict:
               GenSpd_Dem=0.0, GenTrq_Dem=0.0, GenPwr_Dem=0.0, DLL_NumTrq=0, GenSpd_TLU=[], GenTrq_TLU=[],
               SumPrint=False, OutFile=1, TabDelim=True, OutFmt="ES15.7E2", TStart=0.0)
     for i in (1, 2, 3):
-        for k, v in (("PitNeut", 0.0), ("PitSpr", 0.0), ("PitDamp", 0.0), ("TPitManS", 9999.9), ("PitManRat", 0.0),
+        for k, v in (("PitNeut", 0.0), ("PitSpr", 0.0), ("PitDamp", 0.0), ("TPitManS", 9999.9), ("PitManRat", 2.0),
                      ("BlPitchF", 0.0)):
             sd[f"{k}({i})"] = v
     return sd

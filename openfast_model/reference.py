@@ -24,11 +24,15 @@ edgewise frequencies the checks look at (0.6, 1.1 Hz); half the size of the case
 REFERENCE_CASES = {
     "steady_none": dict(device="none", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=90.0, aero="two-way"),
     "steady_tmd": dict(device="tmd", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=90.0, aero="two-way"),
+    "turbulent_none": dict(device="none", wind_m_s=12.0, ti=0.1, seed=1, pitch_deg=0.0, duration_s=600.0,
+                           aero="two-way"),
+    "turbulent_tmd": dict(device="tmd", wind_m_s=12.0, ti=0.1, seed=1, pitch_deg=0.0, duration_s=600.0,
+                          aero="two-way"),
 }
 """name -> RunOptions fields (the rest default: 12.1 rpm, shear 0.2, seed 1, dt 0.01 s). Our
 models run them with two-way aerodynamics, the closest to AeroDyn's coupled BEM."""
 
-SETTLE_S = {"steady_none": 30.0, "steady_tmd": 30.0}
+SETTLE_S = {"steady_none": 30.0, "steady_tmd": 30.0, "turbulent_none": 30.0, "turbulent_tmd": 30.0}
 """[s] the start of each record the statistics skip: our reduced model starts from its static
 equilibrium, not from the periodic steady state; the in-plane mode's transient (two-way
 damping about 2 %, 1/(zeta omega) = 7 s) is below 2 % of its start after 30 s."""

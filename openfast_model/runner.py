@@ -38,7 +38,7 @@ def find_openfast(executable: str | None = None) -> Path:
 def openfast_version(executable: Path) -> str:
     """The version line OpenFAST prints with -v (e.g. 'OpenFAST-v5.0.0')."""
     r = subprocess.run([str(executable), "-v"], capture_output=True, text=True, timeout=60)
-    m = re.search(r"OpenFAST-v[0-9][^\s]*", r.stdout + r.stderr)
+    m = re.search(r"OpenFAST-\S+", r.stdout + r.stderr)
     return m.group(0) if m else "unknown"
 
 

@@ -63,6 +63,16 @@ TOLERANCES = {
                                     "gravity sag, which the frames fix", CHOSEN_BEFORE),
     "openfast_stroke_1p": (0.15, "the damper's 1P stroke within 15 % of OpenFAST's StC (the damper rides on the "
                                  "blade's 1P motion)", CHOSEN_BEFORE),
+    "openfast_vibration_std": (0.10, "on the turbulent cases, the std of the tip response less its azimuth-synchronous "
+                                     "mean (the vibration a damper can act on) within 10 % of OpenFAST's", CHOSEN_BEFORE),
+    "openfast_vibration_correlation": (0.80, "the in-plane tip vibration (less its azimuth-synchronous mean) correlated "
+                                             "with OpenFAST's on the same wind; below 1 because the two codes differ in "
+                                             "structure and because the deflected tip reads the advected field later in "
+                                             "OpenFAST (docs/wind_sampling.md)", CHOSEN_BEFORE),
+    "openfast_edge_peak": (0.02, "the in-plane spectral peak near the edgewise mode within 2 % of OpenFAST's",
+                           CHOSEN_BEFORE),
+    "openfast_tmd_ratio": (0.05, "the TMD's effect, in-plane vibration std with TMD / without, within 0.05 of "
+                                 "OpenFAST's ratio", CHOSEN_BEFORE),
     "mean_in_plane_sign": (0.0, "thrust and pT both push the tip toward the leading edge (turbine/frames.py), so the "
                                 "mean in-plane deflection is positive",
                            "a sign from the load directions (docs/model.md §1), no tolerance"),

@@ -1,0 +1,66 @@
+"""The OpenFAST results shipped with the package (made by OpenFAST v5.0.0 from `ccatmd openfast
+write` decks): read back with the signs of turbine/frames.py, and the reduced model against them."""
+import math
+
+import numpy as np
+import pytest
+
+from openfast_model.outputs import azimuth_matches
+from openfast_model.reference import REFERENCE_CASES, SETTLE_S, available_references, load_reference
+from validation.checks.openfast import harmonic_1p, openfast_checks
+from validation.checks.openfast_runs import _window
+
+SHIPPED = available_references()
+
+
+def test_every_reference_case_is_shipped_and_small():
+    assert set(SHIPPED) == set(REFERENCE_CASES)
+    from openfast_model.reference import reference_data_dir
+    total = sum(p.stat().st_size for p in reference_data_dir().iterdir())
+    assert total < 10e6
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_the_signs_the_load_directions_and_gravity_fix(name):
+    """Steady 12 m/s: thrust pushes every tip and the tower top downwind and the torque pushes the
+    tips toward the leading edge (means > 0, turbine/frames.py); blade 1's weight pulls its tip
+    toward the leading edge while it descends (0 < psi < 180 deg), so the in-plane 1P part goes
+    with +sin psi: its phase lies in (0, 180) deg. A sign error in the reading flips a mean or
+    moves the phase by 180 deg."""
+    r = load_reference(name)
+    assert azimuth_matches(r, 12.1, 0.0)       # OpenFAST's blade 1 is where the case says
+    w = _window(r, SETTLE_S[name])
+    for i in (1, 2, 3):
+        assert np.mean(w.dof(f"q{i}_out")) > 1.0 and np.mean(w.dof(f"q{i}_in")) > 0.1
+    assert np.mean(w.dof("qn_out")) > 0.0
+    psi = 12.1 * 2 * math.pi / 60 * w.t
+    _, amp, phase = harmonic_1p(w.dof("q1_in"), psi)
+    assert 0.0 < phase < 180.0 and amp > 0.1
+    # the three blades carry the same periodic motion a third of a revolution apart
+    for i in (2, 3):
+        _, amp_i, phase_i = harmonic_1p(w.dof(f"q{i}_in"), psi + 2 * math.pi * (i - 1) / 3)
+        assert amp_i == pytest.approx(amp, rel=0.01) and phase_i == pytest.approx(phase, abs=1.0)
+
+
+@pytest.mark.parametrize("name", SHIPPED)
+def test_the_reduced_model_against_openfast(nrel, name, tmp_path):
+    """The reduced model (two-way) on the same case passes every against-OpenFAST check."""
+    from openfast_model.reference import reference_options
+    from reduced_model import simulate
+    from validation.openfast_cases import openfast_case
+    case, _, _, _ = openfast_case(nrel, reference_options(name), tmp_path, 30.0)
+    runs = {"openfast": _window(load_reference(name), SETTLE_S[name]), "reduced": _window(simulate(case), SETTLE_S[name])}
+    checks, _ = openfast_checks(name, runs, case.rpm)
+    assert checks and all(c.passed for c in checks), [(c.name, c.value, c.reference) for c in checks if not c.passed]
+
+
+def test_a_broken_or_foreign_output_is_refused(tmp_path):
+    from openfast_model import read_channels
+    from openfast_model.reference import reference_data_dir
+    from turbine.errors import ModelInputError
+    bad = tmp_path / "broken.outb"
+    bad.write_bytes((reference_data_dir() / f"{SHIPPED[0]}.outb").read_bytes()[:300])
+    with pytest.raises(ModelInputError, match="cannot be read"):
+        read_channels(bad)
+    with pytest.raises(ModelInputError, match="turbine"):
+        load_reference(SHIPPED[0], turbine_name="IEA-15-240-RWT-Monopile_ElastoDyn")
