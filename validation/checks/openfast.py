@@ -9,9 +9,11 @@ import numpy as np
 
 from turbine.constants import RPM_TO_RAD_S
 
-from .tolerances import TOLERANCES, Check, relative, run_failed
+from .metrics import correlation
+from .tolerances import TOLERANCES, Check, at_least, relative, run_failed
 
-__all__ = ["harmonic_1p", "openfast_metrics", "openfast_checks", "OUR_MODELS"]
+__all__ = ["harmonic_1p", "azimuth_synchronous_mean", "openfast_metrics", "openfast_checks", "tmd_ratio_checks",
+           "OUR_MODELS"]
 
 OUR_MODELS = ("reduced", "multibody")
 
@@ -25,6 +27,16 @@ def harmonic_1p(x: np.ndarray, psi: np.ndarray) -> tuple[float, float, float]:
     return float(c0), float(math.hypot(a, b)), float(math.degrees(math.atan2(b, a)))
 
 
+def azimuth_synchronous_mean(x: np.ndarray, psi: np.ndarray, n_harmonics: int = 12) -> np.ndarray:
+    """The mean of x over the revolutions at each azimuth, at every sample: the periodic part
+    gravity, shear and the mean wind make (its Fourier series in psi to 12P, fitted by least
+    squares: the revolution average without the binning error); x less it is the vibration."""
+    k = np.arange(1, n_harmonics + 1)
+    A = np.column_stack([np.ones_like(psi), np.cos(np.outer(psi, k)), np.sin(np.outer(psi, k))])
+    c = np.linalg.lstsq(A, np.asarray(x, float), rcond=None)[0]
+    return A @ c
+
+
 def openfast_metrics(res, rpm: float, azimuth0_rad: float = 0.0) -> dict:
     """Blade-averaged mean and blade-1 1P amplitude and phase, in and out of plane; the damper's
     1P stroke where the run has dampers. The azimuth is the case's (OpenFAST's own is checked
@@ -34,8 +46,16 @@ def openfast_metrics(res, rpm: float, azimuth0_rad: float = 0.0) -> dict:
     for key, dof in (("in_plane", "in"), ("out_of_plane", "out")):
         means = [float(np.mean(res.dof(f"q{i}_{dof}"))) for i in (1, 2, 3)]
         _, amp, phase = harmonic_1p(res.dof(f"q1_{dof}"), psi)
-        out[key] = {"mean": float(np.mean(means)), "amp_1p": amp, "phase_1p_deg": phase}
-    if "d1" in res.dof_names:
+        x = res.dof(f"q1_{dof}")
+        vib = x - azimuth_synchronous_mean(x, psi)
+        out[key] = {"mean": float(np.mean(means)), "amp_1p": amp, "phase_1p_deg": phase,
+                    "vibration_std": float(np.std(vib))}
+        if key == "in_plane":
+            from .metrics import PEAK_RANGES_HZ, peak_frequency
+            dt = float(res.t[1] - res.t[0])
+            out[key]["edge_peak_hz"] = float(peak_frequency(vib, dt, *PEAK_RANGES_HZ["in_plane"]))
+            out["_vibration_in_plane"] = vib
+    if "d1" in res.dof_names and np.any(res.dof("d1")):     # a run with dampers
         _, amp, phase = harmonic_1p(res.dof("d1"), psi)
         out["stroke"] = {"amp_1p": amp, "phase_1p_deg": phase}
     return out
@@ -47,8 +67,16 @@ def _phase_check(name: str, value: float, ref: float) -> Check:
     return Check(name, value, ref, tol, bool(abs(d) <= tol), "rel_floor", "deg", why, f"difference {d:+.1f} deg", src)
 
 
-def openfast_checks(label: str, runs: dict, rpm: float, azimuth0_rad: float = 0.0) -> tuple[list, dict]:
-    """(checks, metrics by model) of case `label`; runs: model -> result, with 'openfast'."""
+def _on_common_times(r, x, of, y):
+    """x (of run r) and y (of the OpenFAST run) on OpenFAST's output times (its step may be longer)."""
+    return np.interp(of.t, r.t, x), y
+
+
+def openfast_checks(label: str, runs: dict, rpm: float, azimuth0_rad: float = 0.0,
+                    turbulent: bool = False) -> tuple[list, dict]:
+    """(checks, metrics by model) of case `label`; runs: model -> result, with 'openfast'. On a
+    turbulent case also the vibration (less the azimuth-synchronous mean): std, the in-plane
+    edgewise peak and the in-plane correlation with OpenFAST on the same wind."""
     of = runs.get("openfast")
     if of is None or of.failed:
         return [run_failed(f"openfast.{label}.openfast_completes", getattr(of, "message", "no result"))], {}
@@ -68,7 +96,36 @@ def openfast_checks(label: str, runs: dict, rpm: float, azimuth0_rad: float = 0.
             checks.append(relative(f"{base}_mean", m[key]["mean"], ref[key]["mean"], "openfast_mean", "m"))
             checks.append(relative(f"{base}_1p_amplitude", m[key]["amp_1p"], ref[key]["amp_1p"], "openfast_1p", "m"))
             checks.append(_phase_check(f"{base}_1p_phase", m[key]["phase_1p_deg"], ref[key]["phase_1p_deg"]))
+        if turbulent:
+            for key in ("in_plane", "out_of_plane"):
+                checks.append(relative(f"openfast.{label}.{model}.{key}_vibration_std", m[key]["vibration_std"],
+                                       ref[key]["vibration_std"], "openfast_vibration_std", "m"))
+            checks.append(relative(f"openfast.{label}.{model}.in_plane_edge_peak", m["in_plane"]["edge_peak_hz"],
+                                   ref["in_plane"]["edge_peak_hz"], "openfast_edge_peak", "Hz"))
+            a, b = _on_common_times(r, m["_vibration_in_plane"], of, ref["_vibration_in_plane"])
+            checks.append(at_least(f"openfast.{label}.{model}.in_plane_vibration_correlation", correlation(a, b),
+                                   "openfast_vibration_correlation"))
         if "stroke" in m and "stroke" in ref:
             checks.append(relative(f"openfast.{label}.{model}.stroke_1p_amplitude", m["stroke"]["amp_1p"],
                                    ref["stroke"]["amp_1p"], "openfast_stroke_1p", "m"))
+    for m in metrics.values():
+        m.pop("_vibration_in_plane", None)       # the series themselves stay out of the record
     return checks, metrics
+
+
+def tmd_ratio_checks(metrics: dict, pairs: dict) -> list:
+    """The TMD's effect in each code: in-plane vibration std with / without, ours against
+    OpenFAST's; pairs: TMD case label -> uncontrolled case label (both in metrics)."""
+    tol, why, src = TOLERANCES["openfast_tmd_ratio"]
+    checks = []
+    for tmd, none in pairs.items():
+        if tmd not in metrics or none not in metrics:
+            continue
+        ratio = {m: metrics[tmd][m]["in_plane"]["vibration_std"] / metrics[none][m]["in_plane"]["vibration_std"]
+                 for m in metrics[tmd] if m in metrics[none]}
+        for model in OUR_MODELS:
+            if model in ratio and "openfast" in ratio:
+                d = ratio[model] - ratio["openfast"]
+                checks.append(Check(f"{tmd}.{model}.tmd_vibration_ratio", ratio[model], ratio["openfast"], tol,
+                                    bool(abs(d) <= tol), "rel_floor", "-", why, f"difference {d:+.3f}", src))
+    return checks

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from .openfast import openfast_checks
+from .openfast import openfast_checks, tmd_ratio_checks
 from .tolerances import run_failed
 
 __all__ = ["openfast_jobs", "openfast_section"]
@@ -68,8 +68,11 @@ def openfast_section(turbine, plan, built: dict, mb_out: dict) -> tuple[list, di
         runs[label] = r
         t0 = SETTLE_S.get(name, 0.0)
         windowed = {m: (_window(x, t0) if not x.failed else x) for m, x in r.items()}
-        c, metrics[label] = openfast_checks(name, windowed, case.rpm, case.azimuth0_rad)
+        c, metrics[label] = openfast_checks(name, windowed, case.rpm, case.azimuth0_rad,
+                                            turbulent=case.meta.get("ti", 0.0) > 0)
         checks += c
+    checks += tmd_ratio_checks(metrics, {f"openfast_{n}": f"openfast_{n.replace('_tmd', '_none')}"
+                                         for n in built if n.endswith("_tmd")})
     if folder is not None:
         folder.cleanup()
     return checks, runs, metrics
