@@ -208,7 +208,9 @@ def _stc(mass_kg: float, stiffness: float, damping: float, stroke_m: float, posi
 
 def _main(case, opt: OpenFASTDeckOptions, rho: float, compute_servo: bool) -> dict:
     t_max = opt.preroll_s + case.duration_s
-    fst = dict(Echo=False, AbortLevel="FATAL", TMax=t_max, DT=opt.dt_s, ModCoupling=1, InterpOrder=2, NumCrctn=0,
+    # tight coupling with automatic Jacobian updates: with the loose coupling (1) a blade StC on
+    # ElastoDyn blades takes 40 % off the mean flap bending at an unchanged rotor thrust (docs/openfast.md)
+    fst = dict(Echo=False, AbortLevel="FATAL", TMax=t_max, DT=opt.dt_s, ModCoupling=3, InterpOrder=2, NumCrctn=0,
                RhoInf=1.0, ConvTol=1e-5, MaxConvIter=20, DT_UJac=99999.0, UJacSclFact=1e6, NRotors=1,
                CompElast=1, CompInflow=1, CompAero=2, CompServo=1 if compute_servo else 0, CompSeaSt=0,
                CompHydro=0, CompSub=0, CompMooring=0, CompIce=0, CompSoil=0, MHK=0, MirrorRotor=[False],
