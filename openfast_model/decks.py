@@ -57,6 +57,7 @@ class OpenFASTDeckOptions:
     shear_exponent: float = 0.0
     hub_height_m: float = 90.0        # InflowWind's reference height of the power law
     output_dt_s: float | None = None  # [s] output step; None: the case's dt
+    blade: str = "elastodyn"          # 'beamdyn': the turbine's BeamDyn deck for the blades (CompElast 2)
 
 
 def _copy_polar(src: Path, dst: Path) -> None:
@@ -72,6 +73,32 @@ def _copy_polar(src: Path, dst: Path) -> None:
             line = f"{0:>11d}   NumCoords         ! no shape file"
         out.append(line)
     dst.write_text("\n".join(out) + "\n")
+
+
+def _copy_beamdyn(bd, folder: Path) -> str:
+    """The turbine's BeamDyn main and blade files, the main one in v5's layout (no pitch-actuator
+    section: v5 reads the outputs right after BldFile) and with its output list cut to the tip
+    deflections (no nodal outputs): it is otherwise the deck's own."""
+    shutil.copyfile(bd.blade_path, folder / Path(bd.blade_path).name)
+    lines = Path(bd.path).read_text(errors="replace").splitlines()
+    out, skip = [], False
+    for line in lines:
+        f = line.split()
+        if len(f) >= 2 and f[1] == "BldFile":
+            line = f'"{Path(bd.blade_path).name}"    BldFile - the blade file, beside this one'
+        if "PITCH ACTUATOR" in line.upper() or (len(f) >= 2 and f[1] in ("UsePitchAct", "PitchJ", "PitchK", "PitchC")):
+            continue
+        if len(f) >= 1 and f[0] == "OutList" and not skip:
+            out += [line, '"TipTDxr, TipTDyr, TipTDzr"',
+                    'END of OutList section (the word "END" must appear in the first 3 columns of the last OutList line)']
+            skip = True
+            continue
+        if skip:
+            continue
+        out.append(line)
+    name = f"{ROOT_NAME}_BeamDyn.dat"
+    (folder / name).write_text("\n".join(out) + "\n")
+    return name
 
 
 def _elastodyn(case, deck: _Deck, opt: OpenFASTDeckOptions) -> dict:
@@ -270,9 +297,26 @@ def write_decks(case, folder, opt: OpenFASTDeckOptions) -> Path:
     ed = _elastodyn(case, deck, opt)
     ad, ad_blade = _aerodyn(aero, rho)
     has_dampers = case.devices.has_dampers
-    fst_vt = {"Fst": _main(case, opt, rho, compute_servo=True), "ElastoDyn": ed, "AeroDyn": ad,
+    fst_main = _main(case, opt, rho, compute_servo=True)
+    ed_channels = ELASTODYN_CHANNELS
+    if opt.blade == "beamdyn":
+        if tb.beamdyn is None:
+            raise ModelInputError("--blade beamdyn: the turbine has no BeamDyn deck (load it with one)")
+        if abs(float(case.meta.get("pitch_deg", 0.0) or 0.0)) > 1e-9:
+            raise ModelInputError("--blade beamdyn reads the tip deflections in the blade root frame, which pitches: "
+                                  "it takes --pitch 0 only")
+        if has_dampers:
+            raise ModelInputError("--blade beamdyn: the OpenFAST cases with BeamDyn blades are uncontrolled "
+                                  "(--device none)")
+        fst_main["CompElast"] = 2
+        for i in (1, 2, 3):
+            fst_main[f"BDBldFile({i})"] = _copy_beamdyn(tb.beamdyn, folder)
+        ed_channels = tuple(c for c in ELASTODYN_CHANNELS if not c.startswith(("OoPDefl", "IPDefl", "Root")))
+    elif opt.blade != "elastodyn":
+        raise ModelInputError(f"blade = {opt.blade!r} is not one of elastodyn, beamdyn")
+    fst_vt = {"Fst": fst_main, "ElastoDyn": ed, "AeroDyn": ad,
               "AeroDynBlade": ad_blade, "InflowWind": _inflow(opt), "ServoDyn": _servodyn(has_dampers),
-              "outlist": {"ElastoDyn": {c: True for c in ELASTODYN_CHANNELS}, "AeroDyn": {}, "InflowWind": {},
+              "outlist": {"ElastoDyn": {c: True for c in ed_channels}, "AeroDyn": {}, "InflowWind": {},
                           "ServoDyn": {c: True for c in (SERVODYN_CHANNELS if has_dampers else ())}},
               "BStC": [], "NStC": [], "TStC": [], "SStC": []}
     fst_vt["AeroDyn"]["af_data"] = [[{"NumCoords": "0"}] for _ in range(ad["NumAFfiles"])]

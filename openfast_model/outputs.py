@@ -56,10 +56,26 @@ def read_channels(path) -> dict[str, np.ndarray]:
     return {n: data[:, k] for k, n in enumerate(names)}
 
 
+def _with_beamdyn_tips(channels: dict) -> dict:
+    """BeamDyn blades: the tip deflection in the blade root frame (X_r toward the suction side,
+    downwind; Y_r toward the trailing edge; at pitch 0 the in- and out-of-plane directions)
+    under ElastoDyn's names, so one mapping reads both."""
+    if "B1TipTDxr" not in channels:
+        return channels
+    out = dict(channels)
+    for i in (1, 2, 3):
+        out[f"OoPDefl{i}"] = channels[f"B{i}TipTDxr"]
+        out[f"IPDefl{i}"] = channels[f"B{i}TipTDyr"]
+    out["_blade"] = "beamdyn"
+    return out
+
+
 def result_from_outputs(channels: dict, has_dampers: bool, preroll_s: float, params: dict | None = None,
                         meta: dict | None = None, source: str = "") -> SimulationResult:
     """The common result of an OpenFAST run from its channels (read_channels)."""
-    need = ("Time",) + ELASTODYN_CHANNELS + (SERVODYN_CHANNELS if has_dampers else ())
+    channels = _with_beamdyn_tips(channels)
+    need = ("Time",) + ELASTODYN_CHANNELS[:3] + tuple(_DOF_CHANNELS[n][0] for n in UNCONTROLLED_DOF_NAMES) + (
+        SERVODYN_CHANNELS if has_dampers else ())
     missing = [c for c in need if c not in channels]
     if missing:
         raise DeckError(source or "<outputs>", missing[0],
@@ -79,6 +95,7 @@ def result_from_outputs(channels: dict, has_dampers: bool, preroll_s: float, par
     m["azimuth_rad"] = np.radians(channels["Azimuth"][keep])
     m["rotor_speed_rpm"] = float(np.mean(channels["RotSpeed"][keep]))
     m["source"] = source
+    m["blade"] = channels.get("_blade", "elastodyn")
     return SimulationResult(model="openfast", t=t, q=q, qd=qd, dof_names=names,
                             u=np.zeros((n_u, t.size)), actuator_names=ACTUATOR_NAMES if has_dampers else (),
                             cable_force=np.zeros((3, t.size)), cable_tension=np.zeros((3, t.size)),

@@ -14,7 +14,7 @@ from turbine.errors import ModelInputError
 
 from .outputs import read_channels, result_from_outputs
 
-__all__ = ["REFERENCE_CASES", "SETTLE_S", "REFERENCE_OUTPUT_DT_S", "reference_data_dir", "reference_options",
+__all__ = ["REFERENCE_CASES", "SETTLE_S", "reference_blade", "reference_turbine", "REFERENCE_OUTPUT_DT_S", "reference_data_dir", "reference_options",
            "load_reference", "available_references"]
 
 REFERENCE_OUTPUT_DT_S = 0.02
@@ -28,14 +28,34 @@ REFERENCE_CASES = {
                            aero="two-way"),
     "turbulent_tmd": dict(device="tmd", wind_m_s=12.0, ti=0.1, seed=1, pitch_deg=0.0, duration_s=600.0,
                           aero="two-way"),
+    "beamdyn_steady_none": dict(device="none", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=90.0,
+                                aero="two-way"),
+    "beamdyn_turbulent_none": dict(device="none", wind_m_s=12.0, ti=0.1, seed=1, pitch_deg=0.0, duration_s=600.0,
+                                   aero="two-way"),
 }
 """name -> RunOptions fields (the rest default: 12.1 rpm, shear 0.2, seed 1, dt 0.01 s). Our
 models run them with two-way aerodynamics, the closest to AeroDyn's coupled BEM."""
 
-SETTLE_S = {"steady_none": 30.0, "steady_tmd": 30.0, "turbulent_none": 30.0, "turbulent_tmd": 30.0}
+SETTLE_S = {name: 30.0 for name in REFERENCE_CASES}
 """[s] the start of each record the statistics skip: our reduced model starts from its static
 equilibrium, not from the periodic steady state; the in-plane mode's transient (two-way
 damping about 2 %, 1/(zeta omega) = 7 s) is below 2 % of its start after 30 s."""
+
+
+def reference_blade(name: str) -> str:
+    """'beamdyn' for the cases run with the turbine's BeamDyn blades (OpenFAST and ours), else
+    'elastodyn' (OpenFAST's ElastoDyn blade; ours as the turbine has it)."""
+    return "beamdyn" if name.startswith("beamdyn_") else "elastodyn"
+
+
+def reference_turbine(name: str, turbine):
+    """The turbine our models run a case on: with BeamDyn blades, the same deck with its BeamDyn
+    blade (the packaged NREL 5 MW keeps it in beamdyn/)."""
+    if reference_blade(name) == "elastodyn":
+        return turbine
+    from turbine import load_turbine
+    from turbine.definition import packaged_deck_dir
+    return load_turbine(beamdyn=packaged_deck_dir() / "beamdyn" / "NRELOffshrBsline5MW_BeamDyn.dat")
 
 
 def reference_data_dir() -> Path:

@@ -8,6 +8,7 @@ case's options kept. Prints the wall time of each run."""
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import shutil
 import sys
@@ -19,12 +20,13 @@ from pathlib import Path
 def main(argv=None):
     from dataclasses import replace
 
-    from openfast_model import deck_options_for, write_decks
-    from openfast_model.reference import (REFERENCE_CASES, REFERENCE_OUTPUT_DT_S, reference_data_dir,
-                                          reference_options)
+    from openfast_model import write_decks
+    from openfast_model.decks import PREROLL_S
+    from openfast_model.reference import (REFERENCE_CASES, REFERENCE_OUTPUT_DT_S, reference_blade, reference_data_dir,
+                                          reference_options, reference_turbine)
     from openfast_model.runner import find_openfast, openfast_version, run_openfast
     from turbine import load_turbine
-    from validation.runs import build_case
+    from validation.openfast_cases import WIND_FILE, openfast_case
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--openfast", default=None, help="the OpenFAST executable (default: openfast on PATH)")
@@ -38,10 +40,13 @@ def main(argv=None):
     tb = load_turbine()
     for name in a.names or list(REFERENCE_CASES):
         o = reference_options(name)
-        case, loads, _ = build_case(tb, o)
-        opt = replace(deck_options_for(case, o.wind_m_s, o.shear_exponent), output_dt_s=REFERENCE_OUTPUT_DT_S)
+        turbine = reference_turbine(name, tb)
         with tempfile.TemporaryDirectory(prefix=f"ccatmd-of-{name}-") as tmp:
+            case, loads, _, opt = openfast_case(turbine, o, Path(tmp), PREROLL_S)
+            opt = replace(opt, output_dt_s=REFERENCE_OUTPUT_DT_S, blade=reference_blade(name))
             fst = write_decks(case, Path(tmp), opt)
+            wind = Path(tmp) / WIND_FILE
+            wind_sha256 = hashlib.sha256(wind.read_bytes()).hexdigest() if wind.is_file() else None
             t0 = time.perf_counter()
             outfile = run_openfast(fst, exe, progress=True)
             wall = time.perf_counter() - t0
@@ -49,6 +54,7 @@ def main(argv=None):
         rec = {"options": REFERENCE_CASES[name], "device": o.device, "rpm": o.rpm, "pitch_deg": loads.pitch_deg,
                "shear_exponent": o.shear_exponent, "preroll_s": opt.preroll_s, "output_dt_s": REFERENCE_OUTPUT_DT_S,
                "has_dampers": case.devices.has_dampers, "inputs_hash": case.inputs_hash(), "turbine": tb.name,
+               "blade": reference_blade(name), "wind_sha256": wind_sha256,
                "openfast": version, "wall_s": round(wall, 1)}
         (out / f"{name}.json").write_text(json.dumps(rec, indent=1) + "\n")
         print(f"{name}: {wall:.0f} s, {(out / f'{name}.outb').stat().st_size / 1e6:.2f} MB", file=sys.stderr)

@@ -37,13 +37,14 @@ class ValidationPlan:
     formulations: bool = True       # the floating-frame blade against the geometrically exact one
     shear_exponent: float = DEFAULT_SHEAR_EXPONENT   # power-law shear of the mean wind (0: uniform)
     bands: dict | None = None       # frequency bands (bands_for); set by run_validation
-    openfast_cases: tuple = ("steady_none", "steady_tmd")   # the OpenFAST cases compared (openfast_model/reference.py)
+    openfast_cases: tuple = ("steady_none", "steady_tmd", "turbulent_none", "turbulent_tmd")   # compared with OpenFAST
     openfast_executable: str | None = None                 # rerun them with this OpenFAST; None: the shipped results
 
     @classmethod
     def quick(cls):
         return cls(duration_s=60.0, cases=("none", "tmd", "ccatmd200"), constant_tension_case=None,
-                   campbell_rpm=(0.0, 6.0, 12.1, 15.0), multibody_campbell_rpm=(0.0, 12.1))
+                   campbell_rpm=(0.0, 6.0, 12.1, 15.0), multibody_campbell_rpm=(0.0, 12.1),
+                   openfast_cases=("steady_none", "steady_tmd"))
 
 
 def case_options(label: str, plan: ValidationPlan, cable: str):

@@ -89,6 +89,7 @@ def run(args) -> tuple[int, dict]:
               "frequencies": v["frequencies"], "campbell": v["campbell"], "quick": bool(args.quick),
               "plan": v["plan"], "seed": plan.seed, "n_elements": v["n_elements"], "wall_s": v["wall_s"],
               "multibody_sections": v.get("multibody_sections"), "reduced_blade": v.get("reduced_blade"),
+              "openfast": v.get("openfast_metrics", {}),
               "report": str(out_dir / "report.md"), "rrd": str(rrd), "parquet": str(rrd.with_suffix(".parquet"))}
     return (EXIT_OK if v["passed"] else EXIT_CHECK_FAILED), result
 
