@@ -20,14 +20,16 @@ def openfast_jobs(turbine, plan, mbo, jobs: dict) -> dict:
     from openfast_model.decks import PREROLL_S
     from openfast_model.model import OpenFASTOptions
     from openfast_model.model import simulate as of_sim
-    from openfast_model.reference import reference_options
+    from openfast_model.reference import reference_blade, reference_options, reference_turbine
     from validation.openfast_cases import WIND_FILE, openfast_case
     tmp = tempfile.TemporaryDirectory(prefix="ccatmd-openfast-cases-")
     folder = Path(tmp.name)
     built = {"_folder": tmp}
     for name in plan.openfast_cases:
         sub = folder / name
-        case, loads, info, deck = openfast_case(turbine, reference_options(name), sub, PREROLL_S)
+        case, loads, info, deck = openfast_case(reference_turbine(name, turbine), reference_options(name), sub,
+                                                PREROLL_S)
+        deck = replace(deck, blade=reference_blade(name))
         if deck.wind_file:
             deck = replace(deck, wind_source=str(sub / WIND_FILE))
         built[name] = (case, deck)
@@ -72,7 +74,7 @@ def openfast_section(turbine, plan, built: dict, mb_out: dict) -> tuple[list, di
                                             turbulent=case.meta.get("ti", 0.0) > 0)
         checks += c
     checks += tmd_ratio_checks(metrics, {f"openfast_{n}": f"openfast_{n.replace('_tmd', '_none')}"
-                                         for n in built if n.endswith("_tmd")})
+                                         for n in built if n.endswith("_tmd") and "turbulent" in n})
     if folder is not None:
         folder.cleanup()
     return checks, runs, metrics

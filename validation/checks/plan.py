@@ -37,7 +37,8 @@ class ValidationPlan:
     formulations: bool = True       # the floating-frame blade against the geometrically exact one
     shear_exponent: float = DEFAULT_SHEAR_EXPONENT   # power-law shear of the mean wind (0: uniform)
     bands: dict | None = None       # frequency bands (bands_for); set by run_validation
-    openfast_cases: tuple = ("steady_none", "steady_tmd", "turbulent_none", "turbulent_tmd")   # compared with OpenFAST
+    openfast_cases: tuple = ("steady_none", "steady_tmd", "turbulent_none", "turbulent_tmd", "beamdyn_steady_none",
+                             "beamdyn_turbulent_none")   # compared with OpenFAST (openfast_model/reference.py)
     openfast_executable: str | None = None                 # rerun them with this OpenFAST; None: the shipped results
 
     @classmethod
