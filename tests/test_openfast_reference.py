@@ -64,3 +64,20 @@ def test_a_broken_or_foreign_output_is_refused(tmp_path):
         read_channels(bad)
     with pytest.raises(ModelInputError, match="turbine"):
         load_reference(SHIPPED[0], turbine_name="IEA-15-240-RWT-Monopile_ElastoDyn")
+
+
+@pytest.mark.parametrize("name", [n for n in SHIPPED if REFERENCE_CASES[n]["ti"] > 0])
+def test_the_wind_behind_a_turbulent_reference_regenerates_bit_identically_from_its_seed(name, nrel, tmp_path):
+    """The .bts OpenFAST read, made again from the case's seed, is the same file byte for byte."""
+    import hashlib
+    import json
+
+    from openfast_model.decks import PREROLL_S
+    from openfast_model.model import apex_height_m
+    from openfast_model.reference import reference_data_dir, reference_options
+    from openfast_model.wind import write_openfast_field
+    from validation.openfast_cases import case_field
+    rec = json.loads((reference_data_dir() / f"{name}.json").read_text())
+    path = write_openfast_field(case_field(nrel, reference_options(name)), tmp_path / "wind.bts", PREROLL_S,
+                                apex_height_m(nrel))
+    assert hashlib.sha256(path.read_bytes()).hexdigest() == rec["wind_sha256"]
