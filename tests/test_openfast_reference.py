@@ -44,14 +44,20 @@ def test_the_signs_the_load_directions_and_gravity_fix(name):
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_the_reduced_model_against_openfast(nrel, name, tmp_path):
-    """The reduced model (two-way) on the same case passes every against-OpenFAST check."""
-    from openfast_model.reference import reference_options
+    """The reduced model (two-way) on the same case and wind: its against-OpenFAST checks, each
+    passing or failing as the full plan's pinned verdict says (validation/known_failures.py)."""
+    from openfast_model.reference import reference_options, reference_turbine
     from reduced_model import simulate
+    from validation.known_failures import KNOWN_FAILURES
     from validation.openfast_cases import openfast_case
-    case, _, _, _ = openfast_case(nrel, reference_options(name), tmp_path, 30.0)
+    o = reference_options(name)
+    case, _, _, _ = openfast_case(reference_turbine(name, nrel), o, tmp_path, 30.0)
     runs = {"openfast": _window(load_reference(name), SETTLE_S[name]), "reduced": _window(simulate(case), SETTLE_S[name])}
-    checks, _ = openfast_checks(name, runs, case.rpm)
-    assert checks and all(c.passed for c in checks), [(c.name, c.value, c.reference) for c in checks if not c.passed]
+    checks, _ = openfast_checks(name, runs, case.rpm, turbulent=o.ti > 0)
+    assert len(checks) == (10 if o.ti > 0 else 6) + (1 if o.device == "tmd" else 0)
+    failing = {c.name for c in checks if not c.passed}
+    pinned = {n for n in KNOWN_FAILURES["full"] if n.startswith(f"openfast.{name}.reduced.")}
+    assert failing == pinned, [(c.name, c.value, c.reference) for c in checks if c.name in failing ^ pinned]
 
 
 def test_a_broken_or_foreign_output_is_refused(tmp_path):

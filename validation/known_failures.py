@@ -38,8 +38,25 @@ _FFRF_RESPONSE = ("the floating-frame blade's linear modes cannot follow the bea
                   "but under the full loads the tip sits 3.8 m downwind and swings +-2 m (finding "
                   "formulation.ffrf_vs_ge, docs/ffrf.md)")
 
+_EDGE_PEAK_OPENFAST = ("under the turbulent loads the reduced model's in-plane vibration peaks at 1.140 Hz, "
+                       "OpenFAST's (ElastoDyn, its own edge shape) at 1.114 Hz: +2.3 %, beyond 2 %; one assumed "
+                       "shape per direction (paper Eq. 49) also puts the rotating in-plane modes 1 % above the beam "
+                       "(finding frequency_gap_vs_bandwidth); std, correlation (0.95) and the 1P part agree")
+
+_EDGE_PEAK_OPENFAST_MB = ("under the turbulent loads the multibody's in-plane vibration peaks at 1.086 Hz, OpenFAST's "
+                          "(ElastoDyn) at 1.114 Hz: -2.5 %; the reduced model's is +2.3 %: the two models straddle "
+                          "ElastoDyn's mode, whose own polynomial edge shape is neither the paper's nor the beam's")
+_FLAP_PHASE_BEAMDYN = ("steady, BeamDyn blades: the out-of-plane 1P response lags the azimuth by 11.5 deg in OpenFAST "
+                       "with BeamDyn, 24.3 deg with ElastoDyn, 24.9 / 23.5 deg in the reduced / multibody model on the "
+                       "same BeamDyn sections: both our models agree with OpenFAST's ElastoDyn, not with its BeamDyn; "
+                       "unresolved (docs/openfast.md)")
+
 KNOWN_FAILURES = {
     "full": {
+        "openfast.turbulent_none.reduced.in_plane_edge_peak": _EDGE_PEAK_OPENFAST,
+        "openfast.turbulent_none.multibody.in_plane_edge_peak": _EDGE_PEAK_OPENFAST_MB,
+        "openfast.beamdyn_steady_none.reduced.out_of_plane_1p_phase": _FLAP_PHASE_BEAMDYN,
+        "openfast.beamdyn_steady_none.multibody.out_of_plane_1p_phase": _FLAP_PHASE_BEAMDYN,
         "frequency.models_agree.rotating.blade_in_plane.collective": _RITZ + " (collective: 1.04 %)",
         "frequency.models_agree.rotating.blade_in_plane.forward_whirl": _RITZ + " (forward whirl: 1.02 %)",
         "frequency.stiffening_0_to_12.1rpm.blade_in_plane":
