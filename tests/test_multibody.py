@@ -234,6 +234,7 @@ def test_damping_matrix_damps_the_rotating_blade_as_exudyns_own_connectors(nrel)
         assert z_m == pytest.approx(z_c, rel=0.01)
 
 
+@pytest.mark.slow       # two 20 s multibody runs, one per Exudyn build: run once per change, not on every push
 def test_fast_exudyn_build_gives_the_checked_builds_numbers(tmp_path):
     # the CLI loads exudynCPPfast (no range checks, multibody_model/_exudyn.py); the tests run the
     # checked build: a short CCATMD run must give the same tip histories in both, to round-off

@@ -170,7 +170,7 @@ def test_sigterm_mid_run_leaves_no_half_file(tmp_path):
     # a run killed at any moment leaves either nothing or a complete recording, never a temp file
     from validation.recording import rerun_executable
     exe = rerun_executable()
-    for delay in (1.0, 2.0, 3.0, 4.0, 5.0, 7.0):
+    for delay in (1.0, 3.0, 5.0, 7.0):       # importing, making the loads, running, recording
         out = tmp_path / f"run{delay:g}.rrd"
         p = subprocess.Popen([sys.executable, "-m", "validation.cli", "simulate", "--duration", "600",
                               "--device", "ccatmd", "--rrd", str(out)],
