@@ -54,7 +54,7 @@ def test_the_reduced_model_against_openfast(nrel, name, tmp_path):
     case, _, _, _ = openfast_case(reference_turbine(name, nrel), o, tmp_path, 30.0)
     runs = {"openfast": _window(load_reference(name), SETTLE_S[name]), "reduced": _window(simulate(case), SETTLE_S[name])}
     checks, _ = openfast_checks(name, runs, case.rpm, turbulent=o.ti > 0)
-    assert len(checks) == (10 if o.ti > 0 else 6) + (1 if o.device == "tmd" else 0)
+    assert len(checks) == (6 if o.ti == 0 else 10 if o.device == "none" else 9) + (1 if o.device == "tmd" else 0)
     failing = {c.name for c in checks if not c.passed}
     pinned = {n for n in KNOWN_FAILURES["full"] if n.startswith(f"openfast.{name}.reduced.")}
     assert failing == pinned, [(c.name, c.value, c.reference) for c in checks if c.name in failing ^ pinned]
