@@ -281,6 +281,13 @@ def _check_supported(case) -> None:
         raise ModelInputError(f"--device {kind}: OpenFAST drives an active structural controller only from an "
                               "external Bladed-style controller library (StC_CMODE 5), which ccatmd does not build; "
                               "OpenFAST runs --device none or tmd")
+    if case.devices.has_dampers and abs(float(case.meta.get("pitch_deg", 0.0) or 0.0)) > 1e-9:
+        raise ModelInputError(f"--pitch {case.meta.get('pitch_deg'):g}: a blade StC's axes pitch with the blade root, "
+                              "ours stay in the plane of rotation; OpenFAST runs the dampers at --pitch 0")
+    n = case.dt_s / GLUE_DT_S
+    if abs(n - round(n)) > 1e-9:
+        raise ModelInputError(f"--dt {case.dt_s:g}: OpenFAST's output step must be a whole number of its "
+                              f"{GLUE_DT_S:g} s step")
     if not case.gravity or not case.damper_gravity:
         raise ModelInputError("OpenFAST runs with gravity on the structure and the dampers (no --no-gravity)")
 

@@ -14,7 +14,7 @@ from turbine.errors import ModelInputError
 
 from .outputs import read_channels, result_from_outputs
 
-__all__ = ["REFERENCE_CASES", "SETTLE_S", "reference_blade", "reference_turbine", "REFERENCE_OUTPUT_DT_S", "reference_data_dir", "reference_options",
+__all__ = ["REFERENCE_CASES", "SETTLE_S", "REFERENCE_OUTPUT_DT_S", "reference_blade", "reference_data_dir",
            "load_reference", "available_references"]
 
 REFERENCE_OUTPUT_DT_S = 0.02
@@ -48,26 +48,8 @@ def reference_blade(name: str) -> str:
     return "beamdyn" if name.startswith("beamdyn_") else "elastodyn"
 
 
-def reference_turbine(name: str, turbine):
-    """The turbine our models run a case on: with BeamDyn blades, the same deck with its BeamDyn
-    blade (the packaged NREL 5 MW keeps it in beamdyn/)."""
-    if reference_blade(name) == "elastodyn":
-        return turbine
-    from turbine import load_turbine
-    from turbine.definition import packaged_deck_dir
-    return load_turbine(beamdyn=packaged_deck_dir() / "beamdyn" / "NRELOffshrBsline5MW_BeamDyn.dat")
-
-
 def reference_data_dir() -> Path:
     return Path(str(resources.files("openfast_model") / "reference_data"))
-
-
-def reference_options(name: str):
-    """The RunOptions of a shipped case."""
-    from validation.runs import RunOptions
-    if name not in REFERENCE_CASES:
-        raise ModelInputError(f"OpenFAST reference {name!r} is not one of {', '.join(REFERENCE_CASES)}")
-    return RunOptions(**REFERENCE_CASES[name])
 
 
 def available_references(folder: Path | None = None) -> list[str]:
@@ -88,6 +70,7 @@ def load_reference(name: str, folder: Path | None = None, turbine_name: str | No
     if rec.get("options") != REFERENCE_CASES.get(name):
         raise ModelInputError(f"{rec_path}: made for options {rec.get('options')}, the case is now "
                               f"{REFERENCE_CASES.get(name)}; regenerate with scripts/openfast_references.py")
+
     out = folder / f"{name}.outb"
     return result_from_outputs(read_channels(out), rec["has_dampers"], rec["preroll_s"],
                                params=dict(device=rec["device"], rpm=rec["rpm"], aero="openfast"),

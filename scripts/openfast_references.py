@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import os
 import shutil
 import sys
 import tempfile
@@ -22,11 +23,10 @@ def main(argv=None):
 
     from openfast_model import write_decks
     from openfast_model.decks import PREROLL_S
-    from openfast_model.reference import (REFERENCE_CASES, REFERENCE_OUTPUT_DT_S, reference_blade, reference_data_dir,
-                                          reference_options, reference_turbine)
+    from openfast_model.reference import REFERENCE_CASES, REFERENCE_OUTPUT_DT_S, reference_blade, reference_data_dir
     from openfast_model.runner import find_openfast, openfast_version, run_openfast
     from turbine import load_turbine
-    from validation.openfast_cases import WIND_FILE, openfast_case
+    from validation.openfast_cases import WIND_FILE, openfast_case, reference_options, reference_turbine
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--openfast", default=None, help="the OpenFAST executable (default: openfast on PATH)")
@@ -50,13 +50,16 @@ def main(argv=None):
             t0 = time.perf_counter()
             outfile = run_openfast(fst, exe, progress=True)
             wall = time.perf_counter() - t0
-            shutil.copyfile(outfile, out / f"{name}.outb")
+            shutil.copyfile(outfile, out / f".{name}.outb.tmp")
         rec = {"options": REFERENCE_CASES[name], "device": o.device, "rpm": o.rpm, "pitch_deg": loads.pitch_deg,
                "shear_exponent": o.shear_exponent, "preroll_s": opt.preroll_s, "output_dt_s": REFERENCE_OUTPUT_DT_S,
                "has_dampers": case.devices.has_dampers, "inputs_hash": case.inputs_hash(), "turbine": tb.name,
                "blade": reference_blade(name), "wind_sha256": wind_sha256,
                "openfast": version, "wall_s": round(wall, 1)}
-        (out / f"{name}.json").write_text(json.dumps(rec, indent=1) + "\n")
+        # the pair appears whole: the output under its name first, the record last
+        (out / f".{name}.json.tmp").write_text(json.dumps(rec, indent=1) + "\n")
+        os.replace(out / f".{name}.outb.tmp", out / f"{name}.outb")
+        os.replace(out / f".{name}.json.tmp", out / f"{name}.json")
         print(f"{name}: {wall:.0f} s, {(out / f'{name}.outb').stat().st_size / 1e6:.2f} MB", file=sys.stderr)
 
 

@@ -89,5 +89,5 @@ def test_turbulent_checks_and_the_tmd_ratio(make_result):
         assert not by[f"openfast.{label}.multibody.in_plane_edge_peak"].passed        # 1.05 vs 1.1 Hz: 4.5 %
         assert by[f"openfast.{label}.multibody.in_plane_vibration_correlation"].value < 0.5
     ratio = {c.name: c for c in tmd_ratio_checks(metrics, {"openfast_turbulent_tmd": "openfast_turbulent_none"})}
-    c = ratio["openfast_turbulent_tmd.reduced.tmd_vibration_ratio"]
+    c = ratio["openfast.turbulent_tmd.reduced.tmd_vibration_ratio"]
     assert c.passed and c.value == pytest.approx(0.8, abs=0.01) and c.reference == pytest.approx(0.8, abs=0.01)

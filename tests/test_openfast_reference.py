@@ -46,10 +46,9 @@ def test_the_signs_the_load_directions_and_gravity_fix(name):
 def test_the_reduced_model_against_openfast(nrel, name, tmp_path):
     """The reduced model (two-way) on the same case and wind: its against-OpenFAST checks, each
     passing or failing as the full plan's pinned verdict says (validation/known_failures.py)."""
-    from openfast_model.reference import reference_options, reference_turbine
     from reduced_model import simulate
     from validation.known_failures import KNOWN_FAILURES
-    from validation.openfast_cases import openfast_case
+    from validation.openfast_cases import openfast_case, reference_options, reference_turbine
     o = reference_options(name)
     case, _, _, _ = openfast_case(reference_turbine(name, nrel), o, tmp_path, 30.0)
     runs = {"openfast": _window(load_reference(name), SETTLE_S[name]), "reduced": _window(simulate(case), SETTLE_S[name])}
@@ -80,9 +79,9 @@ def test_the_wind_behind_a_turbulent_reference_regenerates_bit_identically_from_
 
     from openfast_model.decks import PREROLL_S
     from openfast_model.model import apex_height_m
-    from openfast_model.reference import reference_data_dir, reference_options
+    from openfast_model.reference import reference_data_dir
     from openfast_model.wind import write_openfast_field
-    from validation.openfast_cases import case_field
+    from validation.openfast_cases import case_field, reference_options
     rec = json.loads((reference_data_dir() / f"{name}.json").read_text())
     path = write_openfast_field(case_field(nrel, reference_options(name)), tmp_path / "wind.bts", PREROLL_S,
                                 apex_height_m(nrel))

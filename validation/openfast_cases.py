@@ -11,7 +11,7 @@ from pathlib import Path
 from turbine.loads import aero_for, make_loads
 from turbine.turbulence import GRID_MARGIN, openfast_time_shift_s, synthesize_field
 
-__all__ = ["WIND_FILE", "openfast_case", "case_field"]
+__all__ = ["WIND_FILE", "openfast_case", "case_field", "reference_options", "reference_turbine"]
 
 WIND_FILE = "wind.bts"
 """The field's file name in an OpenFAST input set (beside the .fst)."""
@@ -45,3 +45,24 @@ def openfast_case(tb, o, folder, preroll_s: float):
     case, loads, info = build_case(tb, o, loads=loads)
     deck = replace(deck_options_for(case, o.wind_m_s, o.shear_exponent, bts=WIND_FILE, preroll_s=preroll_s))
     return case, loads, info, deck
+
+
+def reference_options(name: str):
+    """The RunOptions of a shipped OpenFAST case (openfast_model/reference.py)."""
+    from openfast_model.reference import REFERENCE_CASES
+    from turbine.errors import ModelInputError
+    from validation.runs import RunOptions
+    if name not in REFERENCE_CASES:
+        raise ModelInputError(f"OpenFAST reference {name!r} is not one of {', '.join(REFERENCE_CASES)}")
+    return RunOptions(**REFERENCE_CASES[name])
+
+
+def reference_turbine(name: str, turbine):
+    """The turbine our models run a shipped case on: with BeamDyn blades, the same deck with its
+    BeamDyn blade (the packaged NREL 5 MW keeps it in beamdyn/)."""
+    from openfast_model.reference import reference_blade
+    if reference_blade(name) == "elastodyn":
+        return turbine
+    from turbine import load_turbine
+    from turbine.definition import packaged_deck_dir
+    return load_turbine(beamdyn=packaged_deck_dir() / "beamdyn" / "NRELOffshrBsline5MW_BeamDyn.dat")

@@ -39,8 +39,8 @@ def azimuth_synchronous_mean(x: np.ndarray, psi: np.ndarray, n_harmonics: int = 
 
 def openfast_metrics(res, rpm: float, azimuth0_rad: float = 0.0) -> dict:
     """Blade-averaged mean and blade-1 1P amplitude and phase, in and out of plane; the damper's
-    1P stroke where the run has dampers. The azimuth is the case's (OpenFAST's own is checked
-    against it when its result is read)."""
+    1P stroke where the run has dampers. The azimuth is the case's (openfast_checks fails a run
+    whose own blade-1 azimuth is more than 1 deg from it)."""
     psi = rpm * RPM_TO_RAD_S * res.t + azimuth0_rad
     out = {}
     for key, dof in (("in_plane", "in"), ("out_of_plane", "out")):
@@ -82,6 +82,11 @@ def openfast_checks(label: str, runs: dict, rpm: float, azimuth0_rad: float = 0.
         return [run_failed(f"openfast.{label}.openfast_completes", getattr(of, "message", "no result"))], {}
     metrics = {"openfast": openfast_metrics(of, rpm, azimuth0_rad)}
     checks = []
+    if "azimuth_rad" in of.meta:        # OpenFAST's own blade-1 azimuth against the case's
+        from openfast_model.outputs import azimuth_matches
+        if not azimuth_matches(of, rpm, azimuth0_rad):
+            checks.append(run_failed(f"openfast.{label}.openfast_azimuth",
+                                     "OpenFAST's blade 1 is not at the case's azimuth (more than 1 deg off)"))
     ref = metrics["openfast"]
     for model in OUR_MODELS:
         r = runs.get(model)
@@ -130,6 +135,6 @@ def tmd_ratio_checks(metrics: dict, pairs: dict) -> list:
         for model in OUR_MODELS:
             if model in ratio and "openfast" in ratio:
                 d = ratio[model] - ratio["openfast"]
-                checks.append(Check(f"{tmd}.{model}.tmd_vibration_ratio", ratio[model], ratio["openfast"], tol,
+                checks.append(Check(f"openfast.{tmd.removeprefix('openfast_')}.{model}.tmd_vibration_ratio", ratio[model], ratio["openfast"], tol,
                                     bool(abs(d) <= tol), "rel_floor", "-", why, f"difference {d:+.3f}", src))
     return checks

@@ -20,8 +20,8 @@ def openfast_jobs(turbine, plan, mbo, jobs: dict) -> dict:
     from openfast_model.decks import PREROLL_S
     from openfast_model.model import OpenFASTOptions
     from openfast_model.model import simulate as of_sim
-    from openfast_model.reference import reference_blade, reference_options, reference_turbine
-    from validation.openfast_cases import WIND_FILE, openfast_case
+    from openfast_model.reference import reference_blade
+    from validation.openfast_cases import WIND_FILE, openfast_case, reference_options, reference_turbine
     tmp = tempfile.TemporaryDirectory(prefix="ccatmd-openfast-cases-")
     folder = Path(tmp.name)
     built = {"_folder": tmp}
@@ -44,8 +44,11 @@ def _window(res, t0: float):
     """The result from t0 on (the statistics skip the start-up)."""
     import numpy as np
     k = int(np.searchsorted(res.t, t0 - 1e-9))
+    meta = dict(res.meta)
+    if "azimuth_rad" in meta:
+        meta["azimuth_rad"] = np.asarray(meta["azimuth_rad"])[k:]
     return replace(res, t=res.t[k:], q=res.q[:, k:], qd=res.qd[:, k:], u=res.u[:, k:],
-                   cable_force=res.cable_force[:, k:], cable_tension=res.cable_tension[:, k:])
+                   cable_force=res.cable_force[:, k:], cable_tension=res.cable_tension[:, k:], meta=meta)
 
 
 def openfast_section(turbine, plan, built: dict, mb_out: dict) -> tuple[list, dict, dict]:

@@ -64,8 +64,8 @@ def plan_for_turbine(turbine, plan: ValidationPlan) -> ValidationPlan:
         scale = plan.rpm / 12.1
         plan = replace(plan, campbell_rpm=tuple(round(r * scale, 3) for r in plan.campbell_rpm),
                        multibody_campbell_rpm=tuple(round(r * scale, 3) for r in plan.multibody_campbell_rpm))
-        if not plan.openfast_executable:     # the shipped OpenFAST results are the NREL 5 MW's
-            plan = replace(plan, openfast_cases=())
+        # the OpenFAST cases are the NREL 5 MW's (12 m/s, 12.1 rpm, its BeamDyn deck)
+        plan = replace(plan, openfast_cases=())
     return replace(plan, bands=bands_for(turbine, plan.rpm))
 
 

@@ -73,6 +73,9 @@ def run_write(args) -> tuple[int, dict]:
                               "external Bladed-style controller library (StC_CMODE 5), which ccatmd does not build; "
                               "openfast write takes --device none or tmd")
     preroll = PREROLL_S if args.preroll is None else check_range("--preroll", args.preroll, 0.0, 600.0, "s")
+    steps = preroll / 0.05           # whole slices of the wind field (0.05 s) and so of the output step
+    if abs(steps - round(steps)) > 1e-9:
+        raise ModelInputError(f"--preroll {preroll:g}: must be a whole number of 0.05 s (the wind field's step)")
     tb = options.turbine_from(args)
     o = options.run_options(args, shear_exponent=options.shear(args))
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.resolve().parent))
