@@ -57,6 +57,14 @@ KNOWN_FAILURES = {
         "openfast.turbulent_none.multibody.in_plane_edge_peak": _EDGE_PEAK_OPENFAST_MB,
         "openfast.beamdyn_steady_none.reduced.out_of_plane_1p_phase": _FLAP_PHASE_BEAMDYN,
         "openfast.beamdyn_steady_none.multibody.out_of_plane_1p_phase": _FLAP_PHASE_BEAMDYN,
+        "openfast.beamdyn_turbulent_none.reduced.out_of_plane_1p_phase": _FLAP_PHASE_BEAMDYN + " (turbulent: 25.4 "
+                                                                         "against 12.5 deg)",
+        "openfast.beamdyn_turbulent_none.multibody.out_of_plane_1p_phase": _FLAP_PHASE_BEAMDYN + " (turbulent: 24.1 "
+                                                                           "against 12.5 deg)",
+        "openfast.beamdyn_turbulent_none.reduced.in_plane_edge_peak":
+            "against OpenFAST with BeamDyn blades the reduced model's in-plane vibration peaks at 1.140 Hz, BeamDyn's at "
+            "1.070 Hz (+6.5 %); the multibody's geometrically exact beam on the same sections at 1.086 Hz passes: the "
+            "assumed shape's stiffening (finding frequency_gap_vs_bandwidth), seen by an outside beam",
         "frequency.models_agree.rotating.blade_in_plane.collective": _RITZ + " (collective: 1.04 %)",
         "frequency.models_agree.rotating.blade_in_plane.forward_whirl": _RITZ + " (forward whirl: 1.02 %)",
         "frequency.stiffening_0_to_12.1rpm.blade_in_plane":
@@ -122,6 +130,7 @@ KNOWN_FAILURES = {
     },
 }
 
-KNOWN_CHECK_COUNTS = {"full": 113}
-"""How many checks the full plan (600 s, seed 1, NREL 5 MW) evaluates: with KNOWN_FAILURES["full"]
-the verdict's "72 of 113 checks pass"; the slow full-validation test pins both."""
+KNOWN_CHECK_COUNTS = {"full": 213}
+"""How many checks the full plan (600 s, seed 1, NREL 5 MW) evaluates: 113 between our models and
+against the paper and closed forms, 100 against OpenFAST; with KNOWN_FAILURES["full"] the
+verdict's "165 of 213 checks pass"; the slow full-validation test pins both."""
