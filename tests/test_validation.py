@@ -23,7 +23,8 @@ TINY = ValidationPlan(duration_s=4.0, cases=("none",), constant_tension_case=Non
 
 @pytest.fixture(scope="module")
 def short_validation(nrel):
-    return run_validation(nrel, SHORT, MB, verbose=False, workers=2)
+    # in this process: the parallel path is tests/test_parallel.py's and the sweep tests' business
+    return run_validation(nrel, SHORT, MB, verbose=False, workers=1)
 
 
 def test_every_check_has_value_reference_tolerance_and_verdict(short_validation):
