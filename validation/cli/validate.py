@@ -23,7 +23,8 @@ def add_parser(sub) -> None:
     options.add_turbine(p)
     options.add_json(p)
     p.add_argument("--quick", action="store_true",
-                   help="60 s runs of none / tmd / ccatmd200, one-way and two-way (about 2 minutes on two cores)")
+                   help="60 s runs of none / tmd / ccatmd200, one-way and two-way, and the two steady OpenFAST cases "
+                        "(about 2.5 minutes on two cores)")
     options.add_time(p, duration=None, dt=False, duration_help="simulated time per run [s], 10..3600 (default 600, "
                                                                "with --quick 60)")
     options.add_seed(p)
