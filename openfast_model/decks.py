@@ -18,7 +18,6 @@ in docs/openfast.md; the choices in brief:
 from __future__ import annotations
 
 import math
-import os
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,6 +25,7 @@ from pathlib import Path
 import numpy as np
 
 from turbine.deck import _Deck
+from turbine.constants import RPM_TO_RAD_S
 from turbine.errors import ModelInputError
 from turbine.loads import aero_for
 
@@ -133,7 +133,7 @@ def _elastodyn(case, deck: _Deck, opt: OpenFASTDeckOptions) -> dict:
         ed[f"PBrIner({i})"] = 0.0
         ed[f"BlPIner({i})"] = 0.0
     # azimuth at OpenFAST's t = 0 so that its blade 1 is where ours is at the case's t = 0
-    omega = case.rpm * 2 * math.pi / 60.0
+    omega = case.rpm * RPM_TO_RAD_S
     ed["Azimuth"] = math.degrees(case.azimuth0_rad - omega * opt.preroll_s) % 360.0
     ed["BldFile1"] = ed["BldFile2"] = ed["BldFile3"] = f"{ROOT_NAME}_ElastoDyn_blade.dat"
     ed["TwrFile"] = f"{ROOT_NAME}_ElastoDyn_tower.dat"

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from turbine.constants import RPM_TO_RAD_S
 from turbine.errors import DeckError
 from turbine.result import ACTUATOR_NAMES, DOF_NAMES, UNCONTROLLED_DOF_NAMES, SimulationResult
 
@@ -105,6 +106,6 @@ def result_from_outputs(channels: dict, has_dampers: bool, preroll_s: float, par
 def azimuth_matches(result: SimulationResult, rpm: float, azimuth0_rad: float, tol_rad: float = math.radians(1.0)) -> bool:
     """Whether the run's blade-1 azimuth is the case's (Omega t + psi0) to within tol."""
     psi = np.asarray(result.meta["azimuth_rad"])
-    want = rpm * 2 * math.pi / 60.0 * result.t + azimuth0_rad
+    want = rpm * RPM_TO_RAD_S * result.t + azimuth0_rad
     err = (psi - want + math.pi) % (2 * math.pi) - math.pi
     return bool(np.max(np.abs(err)) <= tol_rad)

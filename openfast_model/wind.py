@@ -25,7 +25,8 @@ __all__ = ["write_openfast_field", "field_as_our_loads_read_it"]
 def _preroll_steps(field: WindField, preroll_s: float) -> int:
     n = int(round(preroll_s / field.dt_s))
     if abs(n * field.dt_s - preroll_s) > 1e-6:
-        raise ModelInputError(f"pre-roll {preroll_s:g} s is not a whole number of the field's step {field.dt_s:g} s")
+        raise ModelInputError(f"--preroll {preroll_s:g}: must be a whole number of the wind field's step "
+                              f"{field.dt_s:g} s")
     return n
 
 

@@ -19,7 +19,7 @@ from turbine.errors import ModelInputError
 from . import options
 from .exit_codes import EXIT_OK
 
-__all__ = ["add_parser", "run", "show"]
+__all__ = ["add_parser", "run_write", "show_write", "run_run", "show_run"]
 
 CASE_FILE = "ccatmd_case.json"
 """Beside the decks: the options the case was written from (run reads the pre-roll and devices)."""
@@ -73,11 +73,11 @@ def run_write(args) -> tuple[int, dict]:
                               "external Bladed-style controller library (StC_CMODE 5), which ccatmd does not build; "
                               "openfast write takes --device none or tmd")
     preroll = PREROLL_S if args.preroll is None else check_range("--preroll", args.preroll, 0.0, 600.0, "s")
-    steps = preroll / 0.05           # whole slices of the wind field (0.05 s) and so of the output step
-    if abs(steps - round(steps)) > 1e-9:
-        raise ModelInputError(f"--preroll {preroll:g}: must be a whole number of 0.05 s (the wind field's step)")
     tb = options.turbine_from(args)
     o = options.run_options(args, shear_exponent=options.shear(args))
+    steps = preroll / o.dt_s          # the output starts at the pre-roll's end: a whole number of output steps
+    if abs(steps - round(steps)) > 1e-9:
+        raise ModelInputError(f"--preroll {preroll:g}: must be a whole number of --dt {o.dt_s:g} s")
     tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.resolve().parent))
     try:
         case, loads, _, deck_opt = openfast_case(tb, o, tmp, preroll)
