@@ -86,3 +86,34 @@ def test_the_wind_behind_a_turbulent_reference_regenerates_bit_identically_from_
     path = write_openfast_field(case_field(nrel, reference_options(name)), tmp_path / "wind.bts", PREROLL_S,
                                 apex_height_m(nrel))
     assert hashlib.sha256(path.read_bytes()).hexdigest() == rec["wind_sha256"]
+
+
+def test_openfast_series_go_into_the_recording_beside_ours(tmp_path, make_result):
+    """A shipped OpenFAST result (0.02 s) recorded beside a model's run (0.01 s), as validate
+    records its against-OpenFAST tab: the recording holds OpenFAST's values at the viewing rate,
+    the OpenFAST cases' table of their own holds them on every other row, the main table none."""
+    import pandas as pd
+
+    from validation.recording import read_scalars, record_runs, validation_blueprint, view_step
+    of = load_reference("steady_tmd")
+    t = np.arange(2 * of.t.size - 1) * 0.01
+    ours = make_result(t, q1_in=np.interp(t, of.t, of.dof("q1_in")), d1=np.interp(t, of.t, of.dof("d1")))
+    main_run = make_result(t, q1_in=np.sin(t))
+    runs = {"tmd": {"reduced": main_run}, "openfast_steady_tmd": {"reduced": ours, "openfast": of}}
+    rrd = tmp_path / "validate.rrd"
+    record_runs(rrd, runs, blueprint=validation_blueprint(list(runs), runs=runs),
+                parquet_apart={"_openfast": ["openfast_steady_tmd"]})
+    sc = read_scalars(rrd)
+    k = view_step(0.02)
+    for group, name in (("tip_in_plane_m", "q1_in"), ("tip_out_of_plane_m", "q3_out"), ("damper_stroke_m", "d1"),
+                        ("damper_stroke_m", "dn_in"), ("nacelle_m", "qn_in")):
+        tl, xl = sc[f"/runs/openfast_steady_tmd/openfast/{group}/{name}"]
+        np.testing.assert_allclose(tl, of.t[::k], atol=1e-9)
+        np.testing.assert_array_equal(xl, of.dof(name)[::k].astype(np.float32))
+    main = pd.read_parquet(rrd.with_suffix(".parquet"))
+    apart = pd.read_parquet(tmp_path / "validate_openfast.parquet")
+    assert not any("openfast_" in c for c in main.columns) and "runs/tmd/reduced/tip_in_plane_m/q1_in" in main.columns
+    col = apart["runs/openfast_steady_tmd/openfast/tip_in_plane_m/q1_in"].to_numpy()
+    np.testing.assert_array_equal(col[::2], of.dof("q1_in").astype(np.float32))
+    assert np.all(np.isnan(col[1::2]))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["validate.parquet", "validate.rrd", "validate_openfast.parquet"]

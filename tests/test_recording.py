@@ -205,3 +205,40 @@ def test_check_table_renders_the_tolerance_source_as_given():
     assert all(len(re.split(r"(?<!\\)\|", line)) == 9 for line in lines)   # 7 cells whatever the strings hold
     assert "| - | - |" in lines[3]                                               # empty source and note
     assert "issue" not in inspect.getsource(report).lower()                      # no wording of its own
+
+
+def test_a_coarser_series_fills_every_kth_row_of_the_shared_axis(tmp_path):
+    """OpenFAST's 0.02 s outputs beside the models' 0.01 s: on the same times, NaN between."""
+    rng = np.random.default_rng(5)
+    fine, coarse = _result(rng, "reduced", 201, devices=False, cable=None), _result(rng, "openfast", 101, devices=False,
+                                                                                   cable=None)
+    coarse = SimulationResult("openfast", np.arange(101) * 0.02, coarse.q, coarse.qd, coarse.dof_names, coarse.u,
+                              coarse.actuator_names, coarse.cable_force, coarse.cable_tension, params={}, meta={})
+    df = pd.read_parquet(write_full_parquet(tmp_path / "c.parquet", {"c": {"reduced": fine, "openfast": coarse}}))
+    np.testing.assert_array_equal(df["sim_time_s"].to_numpy(), fine.t)
+    col = df["runs/c/openfast/tip_in_plane_m/q1_in"].to_numpy()
+    np.testing.assert_array_equal(col[::2], coarse.dof("q1_in").astype(np.float32))
+    assert np.all(np.isnan(col[1::2]))
+    sc = read_scalars(_recorded(tmp_path, {"c": {"reduced": fine, "openfast": coarse}}))
+    t, x = sc["/runs/c/openfast/tip_in_plane_m/q1_in"]
+    np.testing.assert_allclose(t, coarse.t[::view_step(0.02)], atol=1e-9)     # 12.5 Hz from 0.02 s: every 4th
+
+
+def _recorded(tmp_path, runs):
+    path = tmp_path / "c.rrd"
+    record_runs(path, runs, full_parquet=False)
+    return path
+
+
+def test_a_groups_series_share_an_entity_and_blade_1_shows(runs_and_loads, tmp_path, strict):
+    runs, _ = runs_and_loads
+    path = _recorded(tmp_path, {"ccatmd200": runs["ccatmd200"]})
+    lines = {}
+    for ch in RrdReader(str(path)).stream():
+        rb = ch.to_record_batch()
+        if "SeriesLines:names" in rb.schema.names:
+            lines[ch.entity_path] = (rb.column("SeriesLines:names").to_pylist()[0],
+                                     rb.column("SeriesLines:visible_series").to_pylist()[0])
+    names, visible = lines["/runs/ccatmd200/multibody/tip_in_plane_m"]
+    assert names == ["multibody q1_in", "multibody q2_in", "multibody q3_in"] and visible == [True, False, False]
+    assert lines["/runs/ccatmd200/reduced/damper_stroke_m"][0][-1] == "reduced dn_in"

@@ -86,7 +86,7 @@ def test_recording_holds_the_simulated_arrays_and_the_layout(short_validation, t
     from rerun.chunk import RrdReader
     entities = {ch.entity_path for ch in RrdReader(str(path)).stream()}
     for e in ("/rotor/ccatmd200/blades", "/rotor/ccatmd200/dampers", "/rotor/ccatmd200/cables", "/report",
-              "/loads/hub_wind_m_s", "/runs/none/multibody/nacelle_m/qn_in"):
+              "/loads/hub_wind_m_s", "/runs/none/multibody/nacelle_m"):     # a group of series is one entity
         assert e in entities, e
     from validation.recording import rerun_executable
     exe = rerun_executable()

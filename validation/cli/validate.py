@@ -1,5 +1,5 @@
 """`ccatmd validate`: the reduced model cross-checked against the multibody model; writes
-report.md, the figures, validate.rrd and validate.parquet to --out; the finished runs under
+report.md, the figures, validate.rrd, validate.parquet and validate_openfast.parquet to --out; the finished runs under
 <out>/runs while it works (picked up again with --resume after an interruption; removed once
 the outputs are written, unless --keep-runs).
 
@@ -42,7 +42,8 @@ def add_parser(sub) -> None:
 
 
 def write_validation_outputs(v: dict, out_dir: Path, seed: int) -> Path:
-    """report.md, the figures, validate.rrd and validate.parquet of a validation run in out_dir."""
+    """report.md, the figures, validate.rrd and validate.parquet (the against-OpenFAST cases'
+    series apart, in validate_openfast.parquet) of a validation run in out_dir."""
     from validation.output import atomic_write_text
     from validation.plots import plot_campbell, plot_comparison, plot_spectra
     from validation.recording import record_runs, validation_blueprint
@@ -58,9 +59,12 @@ def write_validation_outputs(v: dict, out_dir: Path, seed: int) -> Path:
     md = validation_markdown(v, figs, seed, rrd.name)
     labels = [k for k in v["runs"] if "multibody" in v["runs"][k] and not v["runs"][k]["multibody"].failed]
     freq_md = "\n".join(md.split("## Frequencies (Hz)")[1].split("## Responses")[0].splitlines())
-    record_runs(rrd, v["runs"], loads=v["loads"], markdown="# Checks\n\n" + check_table(v["checks"]),
-                blueprint=validation_blueprint(labels, runs=v["runs"]),
-                documents={"frequencies": "# Frequencies (Hz)\n" + freq_md, "report_full": md})
+    runs = {**v["runs"], **v.get("openfast_runs", {})}     # OpenFAST's series beside ours, a tab per case
+    record_runs(rrd, runs, loads=v["loads"], markdown="# Checks\n\n" + check_table(v["checks"]),
+                blueprint=validation_blueprint(labels + list(v.get("openfast_runs", {})), runs=runs,
+                                               rotor_label=labels[-1] if labels else None),
+                documents={"frequencies": "# Frequencies (Hz)\n" + freq_md, "report_full": md}, rotor_labels=set(labels),
+                parquet_apart={"_openfast": list(v.get("openfast_runs", {}))})
     atomic_write_text(out_dir / "report.md", md)
     return rrd
 
@@ -92,6 +96,8 @@ def run(args) -> tuple[int, dict]:
               "multibody_sections": v.get("multibody_sections"), "reduced_blade": v.get("reduced_blade"),
               "openfast": v.get("openfast_metrics", {}),
               "report": str(out_dir / "report.md"), "rrd": str(rrd), "parquet": str(rrd.with_suffix(".parquet"))}
+    if v.get("openfast_runs"):
+        result["parquet_openfast"] = str(rrd.with_name(rrd.stem + "_openfast.parquet"))
     return (EXIT_OK if v["passed"] else EXIT_CHECK_FAILED), result
 
 
