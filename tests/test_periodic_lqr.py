@@ -1,0 +1,76 @@
+"""The periodic LQR (turbine/periodic_lqr.py) against outside solutions: python-control's dlqr and
+lqr on a time-invariant system, and a scalar periodic Riccati equation solved independently
+through its Hamiltonian system."""
+import math
+
+import control as ct
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from turbine.periodic_lqr import discretize_step, periodic_lqr
+
+
+def _lti(seed=3, n=4, m=2):
+    rng = np.random.default_rng(seed)
+    A = rng.normal(size=(n, n)) - 0.2 * np.eye(n)       # some unstable modes
+    B = rng.normal(size=(n, m))
+    Q = np.diag(rng.uniform(0.5, 2.0, n))
+    R = np.diag(rng.uniform(0.1, 1.0, m))
+    return A, B, Q, R
+
+
+def test_a_time_invariant_system_gives_dlqr_of_the_same_sampling_and_tends_to_lqr():
+    A, B, Q, R = _lti()
+    T = 2.0
+    res = periodic_lqr(lambda t: A, lambda t: B, Q, R, T, steps=100)
+    Phi, G, Qd, Nd, Rd = discretize_step(A, B, Q, R, T / 100)
+    Kd, Sd, _ = ct.dlqr(Phi, G, Qd, Rd, Nd)
+    for k in (0, 37, 99):
+        np.testing.assert_allclose(res.gain[k], Kd, rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(res.riccati[0], Sd, rtol=1e-8)
+    Kc, Sc, Ec = ct.lqr(A, B, Q, R)
+    errs = []
+    for steps in (100, 200, 400):
+        r = periodic_lqr(lambda t: A, lambda t: B, Q, R, T, steps=steps)
+        errs.append(np.linalg.norm(r.riccati[0] - Sc) / np.linalg.norm(Sc))
+    assert errs[0] / errs[1] > 3.5 and errs[1] / errs[2] > 3.5      # second order: A, B at the midpoints
+    assert errs[-1] < 1e-4
+    mult = np.sort(np.abs(r.floquet_multipliers))
+    np.testing.assert_allclose(mult, np.sort(np.abs(np.exp(Ec * T))), rtol=5e-3)
+
+
+def _scalar_periodic_solution(a, b, q, r, T):
+    """p(0) of -p' = 2 a(t) p - (b^2/r) p^2 + q, periodic and stabilizing: p = y/x on the stable
+    solution of the Hamiltonian system [x, y]' = [[a, -b^2/r], [-q, -a]] [x, y] (its monodromy's
+    eigenvector of the multiplier inside the unit circle)."""
+    c = b * b / r
+
+    def f(t, z):
+        x = z.reshape(2, 2)
+        H = np.array([[a(t), -c], [-q, -a(t)]])
+        return (H @ x).ravel()
+    M = solve_ivp(f, (0.0, T), np.eye(2).ravel(), rtol=1e-12, atol=1e-12, method="DOP853").y[:, -1].reshape(2, 2)
+    w, v = np.linalg.eig(M)
+    s = v[:, int(np.argmin(np.abs(w)))]
+    return float(np.real(s[1] / s[0]))
+
+
+def test_a_scalar_periodic_riccati_equation_matches_its_hamiltonian_solution():
+    T = 2 * math.pi / (12.1 * 2 * math.pi / 60)             # one revolution at 12.1 rpm
+    om = 2 * math.pi / T
+    a = lambda t: 0.3 + 0.8 * math.cos(om * t)               # unstable on average, sign-changing
+    b, q, r = 1.5, 2.0, 0.5
+    p0 = _scalar_periodic_solution(a, b, q, r, T)
+    errs = []
+    for steps in (200, 400, 800):
+        res = periodic_lqr(lambda t: np.array([[a(t)]]), lambda t: np.array([[b]]), np.array([[q]]), np.array([[r]]),
+                           T, steps=steps)
+        errs.append(abs(res.riccati[0][0, 0] - p0) / p0)
+        assert np.all(np.abs(res.floquet_multipliers) < 1.0)
+    assert errs[0] / errs[1] > 3.5 and errs[1] / errs[2] > 3.5
+    assert errs[-1] < 1e-4
+    # the gain is periodic and follows a(t): larger where the open loop is less stable
+    K = res.gain[:, 0, 0]
+    assert K[0] > K[len(K) // 2]
+    assert res.gain_at(T + 1e-9)[0, 0] == pytest.approx(K[0])
