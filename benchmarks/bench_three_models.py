@@ -49,7 +49,8 @@ def main(argv=None):
     tb = load_turbine()
     out = {"machine": f"{platform.machine()}, {platform.processor() or ''}".strip(", "), "duration_s": a.duration,
            "repeat": a.repeat, "date": time.strftime("%Y-%m-%d %H:%M"), "cases": {}}
-    red_sim(openfast_case(tb, RunOptions(duration_s=2.0, aero="two-way"), Path("."), PREROLL_S)[0])   # numba warm
+    with tempfile.TemporaryDirectory() as tmp:     # the numba kernels compiled before any timing
+        red_sim(openfast_case(tb, RunOptions(duration_s=2.0, ti=0.0, aero="two-way"), Path(tmp), PREROLL_S)[0])
     for device in ("none", "tmd"):
         o = RunOptions(device=device, wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=a.duration, aero="two-way")
         row = {}
