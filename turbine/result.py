@@ -5,6 +5,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .vibration import vibration_stats
+
 __all__ = ["SimulationResult", "signal_stats", "package_version", "DOF_NAMES", "UNCONTROLLED_DOF_NAMES",
            "ACTUATOR_NAMES"]
 
@@ -71,8 +73,10 @@ class SimulationResult:
 
     def stats(self) -> dict:
         """The summary fields of `ccatmd simulate --json` (docs/cli.md)."""
-        out = {"tip_in_plane_m": signal_stats(self.dof("q1_in")),
-               "tip_out_of_plane_m": signal_stats(self.dof("q1_out"))}
+        rpm = float(self.params.get("rpm", 0.0) or 0.0)
+        out = {"tip_in_plane_m": {**signal_stats(self.dof("q1_in")), **vibration_stats(self.dof("q1_in"), self.t, rpm)},
+               "tip_out_of_plane_m": {**signal_stats(self.dof("q1_out")),
+                                      **vibration_stats(self.dof("q1_out"), self.t, rpm)}}
         strokes = [self.dof(n) for n in ("d1", "d2", "d3") if n in self.dof_names]
         out["stroke_max_m"] = float(max(np.max(np.abs(s)) for s in strokes)) if strokes else 0.0
         out["force_max_N"] = float(np.max(np.abs(self.u))) if self.u.size else 0.0

@@ -16,6 +16,7 @@ import numpy as np
 
 from turbine.constants import NREL_CUT_IN_WIND_M_S
 from turbine.loads import DEFAULT_SHEAR_EXPONENT
+from turbine.vibration import vibration_stats
 
 from .paper_results import PAPER_CASES, PAPER_RESULTS
 
@@ -34,8 +35,9 @@ clipped share of samples is reported."""
 
 def _stats(res, blade=1):
     a, b = res.dof(f"q{blade}_in"), res.dof(f"q{blade}_out")
+    rpm = float(res.params.get("rpm", 0.0) or 0.0)
     out = {"p2p": float(np.ptp(a)), "peak": float(np.max(np.abs(a))), "std": float(np.std(a)),
-           "out_p2p": float(np.ptp(b))}
+           "out_p2p": float(np.ptp(b)), "vibration_std": vibration_stats(a, res.t, rpm)["vibration_std"]}
     if "d1" in res.dof_names:
         d = np.array([res.dof(n) for n in ("d1", "d2", "d3")])
         out["stroke_min_m"], out["stroke_max_m"] = float(d.min()), float(d.max())
@@ -47,7 +49,8 @@ def case_metrics(s: dict, none: dict, tmd: dict | None, atmd: dict | None) -> di
     red = lambda x, y: 100.0 * (1.0 - x / y)
     m = {"p2p_reduction_pct": red(s["p2p"], none["p2p"]), "peak_reduction_pct": red(s["peak"], none["peak"]),
          "std_reduction_pct": red(s["std"], none["std"]),
-         "out_of_plane_p2p_reduction_pct": red(s["out_p2p"], none["out_p2p"]), "peak_force_N": s["peak_force_N"]}
+         "out_of_plane_p2p_reduction_pct": red(s["out_p2p"], none["out_p2p"]), "peak_force_N": s["peak_force_N"],
+         "vibration_std_reduction_pct": red(s["vibration_std"], none["vibration_std"])}
     if tmd is not None:
         m["p2p_vs_tmd_pct"] = red(s["p2p"], tmd["p2p"])
     if atmd is not None:
@@ -178,7 +181,7 @@ def paper_markdown(p: dict, figures: dict, recording: str | None) -> str:
     if recording:
         out += [f"Recording: `{recording}`.", ""]
     keys = ("p2p_reduction_pct", "p2p_vs_tmd_pct", "p2p_vs_atmd_pct", "peak_reduction_pct", "std_reduction_pct",
-            "out_of_plane_p2p_reduction_pct", "peak_force_N")
+            "vibration_std_reduction_pct", "out_of_plane_p2p_reduction_pct", "peak_force_N")
     out += ["| case | quantity | paper | reduced, paper cable | reduced, consistent cable | reduced, own tuning "
             "(consistent cable) | multibody | reduced, two-way (consistent cable) | multibody, two-way |",
             "|---|---|---|---|---|---|---|---|---|"]

@@ -204,9 +204,9 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
                                               "tower_fore_aft_hz")]
             out.append(f"| {r:g} | {model} | " + " | ".join(f"{x:.4f}" for x in vals) + " |")
     out += ["", "## Responses (blade 1 tip)", "",
-            "| case | model | in-plane mean (m, + toward LE) | in-plane std (m) | in-plane p2p (m) | in-plane peak (m) | "
-            "out-of-plane mean (m, + downwind) | out-of-plane std (m) | stroke max (m) | force max (kN) | "
-            "corr. with multibody |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+            "| case | model | in-plane mean (m, + toward LE) | in-plane std (m) | in-plane vibration std (m) | "
+            "in-plane p2p (m) | in-plane peak (m) | out-of-plane mean (m, + downwind) | out-of-plane std (m) | "
+            "stroke max (m) | force max (kN) | corr. with multibody |", "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for label, m in v["metrics"].items():
         for model, s in m.items():
             if model.startswith("_") or not isinstance(s, dict) or not isinstance(s.get("in_plane"), dict):
@@ -218,11 +218,14 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
                 a, b = v["runs"][label][model].dof("q1_in"), v["runs"][label][ref].dof("q1_in")
                 corr = f"{np.corrcoef(a, b)[0, 1]:.3f}"
             out.append(f"| {label} | {model} | {s['in_plane']['mean']:+.3f} | {s['in_plane']['std']:.3f} | "
-                       f"{s['in_plane']['p2p']:.3f} | {s['in_plane']['peak']:.3f} | {s['out_of_plane']['mean']:+.3f} | "
+                       f"{_fmt(s['in_plane'].get('vibration_std'))} | {s['in_plane']['p2p']:.3f} | {s['in_plane']['peak']:.3f} | {s['out_of_plane']['mean']:+.3f} | "
                        f"{s['out_of_plane']['std']:.3f} | "
                        f"{_fmt(s.get('stroke_max_m'))} | {_fmt(s.get('force_max_N', 0) / 1e3) if 'force_max_N' in s else '-'} | {corr} |")
-    out += ["", "### Reductions vs uncontrolled, in-plane (%)", "", "| case | stat | reduced | multibody | reduced, paper cable |",
-            "|---|---|---|---|---|"]
+    out += ["", "### Reductions vs uncontrolled, in-plane (%)", "",
+            "`std`, `p2p`: the whole response (checked); `vibration_std`, `vibration_p2p`: the response less its "
+            "azimuth-synchronous mean (the periodic part gravity, shear and the mean wind make, which a damper's "
+            "spring and damping cannot move; turbine/vibration.py), reported beside them.", "",
+            "| case | stat | reduced | multibody | reduced, paper cable |", "|---|---|---|---|---|"]
     for label, m in v["metrics"].items():
         for stat, r in m.get("reduction_percent", {}).items():
             out.append(f"| {label} | {stat} | {r['reduced']:.1f} | {r['multibody']:.1f} | "

@@ -146,6 +146,7 @@ def run_case(spec: dict) -> dict:
         row.update(failed=bool(res.failed), error=res.message if res.failed else "",
                    tip_in_plane_std_m=st["tip_in_plane_m"]["std"], tip_in_plane_p2p_m=st["tip_in_plane_m"]["p2p"],
                    tip_in_plane_peak_m=st["tip_in_plane_m"]["peak"],
+                   tip_in_plane_vibration_std_m=st["tip_in_plane_m"]["vibration_std"],
                    tip_out_of_plane_std_m=st["tip_out_of_plane_m"]["std"],
                    tip_out_of_plane_p2p_m=st["tip_out_of_plane_m"]["p2p"],
                    stroke_max_m=st["stroke_max_m"], force_max_n=st["force_max_N"],

@@ -40,6 +40,16 @@ def reduction_checks(metrics: dict) -> list[Check]:
     for label, m in metrics.items():
         if label == "none":
             continue
+        for stat in ("vibration_std", "vibration_p2p"):      # reported beside the checked total (no check)
+            if any(stat not in d.get("in_plane", {}) for d in (m["reduced"], m["multibody"], none["reduced"],
+                                                                none["multibody"])):
+                continue
+            m.setdefault("reduction_percent", {})[stat] = {
+                x: reduction_percent(m[x], none[x], stat) for x in ("reduced", "multibody")}
+            if all(stat in m.get(f"{x}_two_way", {}).get("in_plane", {}) and
+                   stat in none.get(f"{x}_two_way", {}).get("in_plane", {}) for x in ("reduced", "multibody")):
+                m.setdefault("reduction_percent_two_way", {})[stat] = {
+                    x: reduction_percent(m[f"{x}_two_way"], none[f"{x}_two_way"], stat) for x in ("reduced", "multibody")}
         for stat in ("p2p", "std"):
             r_red = reduction_percent(m["reduced"], none["reduced"], stat)
             r_mb = reduction_percent(m["multibody"], none["multibody"], stat)

@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from turbine.constants import RPM_TO_RAD_S
+from turbine.vibration import vibration_stats
 
 __all__ = ["BANDS_HZ", "PEAK_RANGES_HZ", "amplitude_spectrum", "bands_for", "peak_frequency", "response_metrics",
            "reduction_percent", "correlation"]
@@ -60,7 +61,9 @@ def peak_frequency(x, dt: float, f_lo: float, f_hi: float) -> float:
 def response_metrics(res, rpm: float, blade: int = 1, bands: dict | None = None) -> dict:
     """Statistics of blade `blade`'s tip (in- and out-of-plane): std, peak, p2p, mean, the 1P
     amplitude, the spectral peak frequency in the peak ranges and the std in the bands of `bands`
-    (bands_for; default the NREL 5 MW's: in-plane peak 0.8-1.4 Hz), high-frequency std (> 2 Hz)."""
+    (bands_for; default the NREL 5 MW's: in-plane peak 0.8-1.4 Hz), high-frequency std (> 2 Hz),
+    the periodic part's and the vibration's std and p2p (turbine/vibration.py); with a damper in
+    the blade, its stroke's p2p, the periodic part's p2p and the vibration's std."""
     dt = float(res.t[1] - res.t[0])
     out = {}
     ranges = bands or {"bands": BANDS_HZ, "peaks": PEAK_RANGES_HZ}
@@ -78,7 +81,12 @@ def response_metrics(res, rpm: float, blade: int = 1, bands: dict | None = None)
         out[key] = {"std": float(np.std(x)), "peak": float(np.max(np.abs(x))), "p2p": float(np.ptp(x)),
                     "mean": float(np.mean(x)), "amp_1p": float(np.max(a[max(k1 - 2, 0):k1 + 3])),
                     "mode_peak_hz": float(pk), "std_above_2hz": float(np.std(above_2hz)),
-                    "band_std": band_std}
+                    "band_std": band_std, **vibration_stats(x, res.t, rpm)}
+    d = f"d{blade}"
+    if d in res.dof_names:      # the stroke the periodic part uses, and what is left for the vibration
+        sv = vibration_stats(res.dof(d), res.t, rpm)
+        out["in_plane"].update(stroke_p2p=float(np.ptp(res.dof(d))), stroke_periodic_p2p=sv["periodic_p2p"],
+                               stroke_vibration_std=sv["vibration_std"])
     return out
 
 

@@ -3,11 +3,10 @@ references, or OpenFAST rerun): the tip's mean and 1P amplitude and phase in and
 and with dampers the damper's 1P stroke."""
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from turbine.constants import RPM_TO_RAD_S
+from turbine.vibration import azimuth_synchronous_mean, harmonic_1p
 
 from .metrics import correlation
 from .tolerances import TOLERANCES, Check, at_least, relative, run_failed
@@ -16,25 +15,6 @@ __all__ = ["harmonic_1p", "azimuth_synchronous_mean", "openfast_metrics", "openf
            "OUR_MODELS"]
 
 OUR_MODELS = ("reduced", "multibody")
-
-
-def harmonic_1p(x: np.ndarray, psi: np.ndarray) -> tuple[float, float, float]:
-    """Least-squares x = c0 + a cos psi + b sin psi over the record: (mean c0, amplitude, phase
-    [deg] = atan2(b, a)). psi is blade 1's azimuth (0 up): the gravity sag of an in-plane tip,
-    + toward the leading edge, is + sin psi (turbine/frames.py)."""
-    A = np.column_stack([np.ones_like(psi), np.cos(psi), np.sin(psi)])
-    c0, a, b = np.linalg.lstsq(A, np.asarray(x, float), rcond=None)[0]
-    return float(c0), float(math.hypot(a, b)), float(math.degrees(math.atan2(b, a)))
-
-
-def azimuth_synchronous_mean(x: np.ndarray, psi: np.ndarray, n_harmonics: int = 12) -> np.ndarray:
-    """The mean of x over the revolutions at each azimuth, at every sample: the periodic part
-    gravity, shear and the mean wind make (its Fourier series in psi to 12P, fitted by least
-    squares: the revolution average without the binning error); x less it is the vibration."""
-    k = np.arange(1, n_harmonics + 1)
-    A = np.column_stack([np.ones_like(psi), np.cos(np.outer(psi, k)), np.sin(np.outer(psi, k))])
-    c = np.linalg.lstsq(A, np.asarray(x, float), rcond=None)[0]
-    return A @ c
 
 
 def openfast_metrics(res, rpm: float, azimuth0_rad: float = 0.0) -> dict:
