@@ -98,6 +98,7 @@ class StepDriver:
             G = np.asarray(case.controller.gain, dtype=float)
             self.G = G
             self.u_off = np.asarray(case.controller.offset, dtype=float)
+            self.controller = case.controller       # a periodic reference: the offset follows the orbit
             col = np.array([1, 3, 5, 7])
             self.g_col_x = G[np.arange(4), col].copy()
             self.g_col_v = G[np.arange(4), 12 + col].copy()
@@ -185,7 +186,8 @@ class StepDriver:
         c = self.c_pass.copy()
         f = np.zeros(4)
         if self.G is not None:
-            u = self.u_off - self.G_exp @ x
+            u = (self.controller.offsets(self.t_now)[0] if self.controller.orbit is not None else self.u_off) \
+                - self.G_exp @ x
             if np.any(np.isfinite(self.u_lim)):
                 u = np.clip(u, -self.u_lim, self.u_lim)
             self.u_explicit = u

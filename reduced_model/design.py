@@ -13,10 +13,11 @@ from turbine.case import Case, StateFeedback
 from turbine.errors import ModelInputError
 from turbine.lqr import LQRDesign, lqr_design
 
+from .dofs import ALL_DOFS
 from .model import _external_forces, static_equilibrium, system_for
 
 __all__ = ["DESIGN_MODELS", "REFERENCES", "design_lqr", "design_matrices", "mean_static_reference",
-           "stroke_aware_lqr", "h2_tuned_devices"]
+           "stroke_aware_lqr", "h2_tuned_devices", "periodic_orbit"]
 
 DESIGN_MODELS = ("frozen", "averaged")
 
@@ -35,7 +36,11 @@ def design_matrices(case: Case, design: str = "frozen", t0: float = 0.0, n_avg: 
     raise ModelInputError(f"design = {design!r} is not one of {', '.join(DESIGN_MODELS)}")
 
 
-REFERENCES = ("mean_static", "zero")
+REFERENCES = ("mean_static", "zero", "periodic")
+
+ORBIT_SAMPLES = 200
+"""Samples of the orbit over a revolution (1.8 deg): linear interpolation between them is within
+1e-4 of the 1P part and 1e-3 of a 6P one."""
 
 
 def mean_static_reference(case: Case) -> np.ndarray:
@@ -48,9 +53,64 @@ def mean_static_reference(case: Case) -> np.ndarray:
     return np.concatenate([q, np.zeros(12)])
 
 
+def periodic_orbit(case: Case, samples: int = ORBIT_SAMPLES, iterations: int = 3) -> np.ndarray:
+    """The passive system's periodic response to gravity and the mean loads, [q; q'] (samples,
+    24) over one revolution from the case's t = 0: the case with no controller (the dampers on
+    their passive springs and dashpots) in steady wind at the case's mean wind and shear (the
+    loads' azimuth-synchronous part). Found by shooting, not by running it out: an active damper
+    has little or no passive damping of its own, so a run from rest would ring forever. The map
+    x(0) -> x(T) over one turn is linear but for the cable; its fixed point x(T) = x(0) is
+    found by Newton's method with the one-turn map's Jacobian from the unit responses
+    (iterations: for the cable's nonlinearity). The controller regulates the deviation from this
+    orbit (what turbulence adds); its feed-forward part is zero, since the orbit is what the
+    structure does with no actuator force."""
+    from dataclasses import replace as dc_replace
+
+    from turbine.loads import DEFAULT_SHEAR_EXPONENT, make_loads
+
+    from .model import simulate
+    s = system_for(case)
+    if s.omega <= 0:
+        raise ModelInputError("a periodic reference needs a turning rotor (rpm > 0)")
+    meta = case.meta or {}
+    steps = int(round(s.period_s / case.dt_s))            # one turn to within half a step (0.1 deg)
+    wind = float(meta.get("wind_m_s", 0.0) or 0.0)
+    loads = None
+    if wind > 0 and case.loads is not None:
+        loads = make_loads(case.turbine, wind, 0.0, 0, steps * case.dt_s, case.dt_s, case.rpm, meta.get("pitch_deg"),
+                           shear_exponent=float(meta.get("shear_exponent", DEFAULT_SHEAR_EXPONENT))).as_case_loads()
+    one_turn = dc_replace(case, controller=None, duration_s=steps * case.dt_s, loads=loads,
+                          aero=case.aero if loads is not None else "one-way")
+    n = s.n
+
+    def turn(x0):
+        r = simulate(one_turn, q0=x0[:n], v0=x0[n:])
+        if r.failed:
+            raise ModelInputError(f"the passive periodic orbit could not be found: {r.message}")
+        return r, np.concatenate([r.q[:, -1], r.qd[:, -1]])
+    x0 = np.zeros(2 * n)
+    for _ in range(iterations):
+        r, xT = turn(x0)
+        J = np.empty((2 * n, 2 * n))
+        for i in range(2 * n):
+            h = 1e-3 * max(1.0, abs(x0[i]))
+            e = x0.copy()
+            e[i] += h
+            J[:, i] = (turn(e)[1] - xT) / h
+        x0 = x0 + np.linalg.solve(J - np.eye(2 * n), -(xT - x0))
+    r, _ = turn(x0)
+    ts = np.arange(samples) * r.t[-1] / samples
+    x = np.zeros((samples, 24))
+    for j, name in enumerate(r.dof_names):
+        full = ALL_DOFS.index(name)
+        x[:, full] = np.interp(ts, r.t, r.q[j])
+        x[:, 12 + full] = np.interp(ts, r.t, r.qd[j])
+    return x
+
+
 def design_lqr(case: Case, design: str = "frozen", t0: float = 0.0, alpha: float = 1.0,
                beta: float = 1e-10, q_weights: np.ndarray | None = None,
-               reference: str = "mean_static") -> tuple[StateFeedback, LQRDesign]:
+               reference: str = "mean_static", orbit: np.ndarray | None = None) -> tuple[StateFeedback, LQRDesign]:
     """LQR on the design model: Q = alpha I(2n) (or diag(q_weights)), R = beta I(4) (Eq. 50).
 
     reference: 'mean_static' regulates deviations from the static deflection under the mean
@@ -67,12 +127,15 @@ def design_lqr(case: Case, design: str = "frozen", t0: float = 0.0, alpha: float
         raise ModelInputError(f"LQR weights (alpha = {alpha:g}, beta = {beta:g}) give an ill-conditioned "
                               f"Riccati equation: {e}") from None
     ref = mean_static_reference(case) if reference == "mean_static" else None
+    if reference == "periodic" and orbit is None:
+        orbit = periodic_orbit(case)
     return StateFeedback(s.embed_gain(d.gain), f"LQR {design}" + (f" t0={t0:g} s" if design == "frozen" else "")
-                         + f", alpha={alpha:g}, beta={beta:g}, about {reference}", ref), d
+                         + f", alpha={alpha:g}, beta={beta:g}, about {reference}", ref, orbit,
+                         s.period_s if orbit is not None else 0.0), d
 
 
 def stroke_aware_lqr(case: Case, stroke_fraction: float = 0.9, design: str = "frozen",
-                     beta: float = 1e-10, max_iter: int = 14) -> tuple[StateFeedback, dict]:
+                     beta: float = 1e-10, max_iter: int = 14, reference: str = "mean_static") -> tuple[StateFeedback, dict]:
     """Raise the damper-displacement weights of Q (Eq. 50: Q = I) until the largest damper
     stroke of this case's run is at stroke_fraction of its limit (log bisection on the weight).
 
@@ -84,13 +147,14 @@ def stroke_aware_lqr(case: Case, stroke_fraction: float = 0.9, design: str = "fr
     from .model import simulate
     limit = min(b.stroke_limit_m for b in case.devices.blade)
     target = stroke_fraction * limit
+    orbit = periodic_orbit(case) if reference == "periodic" else None     # found once, not per trial
     d_idx = [i for i, n in enumerate(system_for(case).dof_names) if n in ("d1", "d2", "d3", "dn_in")]
 
     def run(log_w):
         n = system_for(case).n
         q = np.ones(2 * n)
         q[d_idx] = 10.0**log_w
-        fb, _ = design_lqr(case, design, q_weights=q, beta=beta)
+        fb, _ = design_lqr(case, design, q_weights=q, beta=beta, reference=reference, orbit=orbit)
         r = simulate(replace(case, controller=fb))
         return fb, (np.inf if r.failed else r.stats()["stroke_max_m"])
 
@@ -113,7 +177,8 @@ def stroke_aware_lqr(case: Case, stroke_fraction: float = 0.9, design: str = "fr
         if hi - lo < 0.02:
             break
     fb, s, lw = best
-    return (StateFeedback(fb.gain, fb.design + f", stroke-aware damper weight {10**lw:.3g}", fb.reference),
+    return (StateFeedback(fb.gain, fb.design + f", stroke-aware damper weight {10**lw:.3g}", fb.reference, fb.orbit,
+                          fb.orbit_period_s),
             {"weight": 10**lw, "stroke_m": s, "target_m": target})
 
 

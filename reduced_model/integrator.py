@@ -157,8 +157,9 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     p: parameter vector; pinned: (12,) bool, DOFs held at zero (absent dampers); F_ext:
     (n_steps+1, 12) external generalized forces [N] at the step times; q0, v0: (12,) initial
     state; G: (4, 24) gain on [q; q'] (zeros = no control); u_limit: (4,) [N]; u_dof: (4,) DOF
-    of each actuator (-1 = absent); max_abs: divergence bound on |q| [m]; u0: (4,) command
-    offset [N], u = sat(u0 - G x) (u0 = G x_ref regulates about a reference state x_ref).
+    of each actuator (-1 = absent); max_abs: divergence bound on |q| [m]; u0: (n_steps+1, 4)
+    command offset at each step [N], u = sat(u0 - G x) (u0 = G x_ref regulates about a
+    reference state x_ref, constant or a periodic orbit).
     Two-way aerodynamics (turbine/aero_coupling.py): wind (n_steps+1, 3, n_s) the station winds
     [m/s] (no rows: one-way), tab (n_s, n_u, 4) the section derivatives on the wind grid tab_w0 +
     k tab_dw, wts (n_s, 9) the modal weights; the damping is implicit, its change from t = 0
@@ -228,7 +229,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     for k in range(4):
         u[k] = 0.0
         if has_ctrl and u_dof[k] >= 0:
-            s = u0[k]
+            s = u0[0, k]
             for j in range(_N):
                 s -= G[k, j] * q[j] + G[k, _N + j] * v[j]
             u[k] = min(max(s, -u_limit[k]), u_limit[k])
@@ -366,7 +367,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
                 sat[k] = False
                 if has_ctrl and u_dof[k] >= 0:
                     if it == 0:
-                        s = u0[k]
+                        s = u0[step, k]
                         for j in range(_N):
                             s -= G[k, j] * q1[j] + G[k, _N + j] * v1[j]
                     else:   # u is linear in a1: update by -Gc da

@@ -110,12 +110,12 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
     if v0 is not None:
         v0f[sys_.active] = v0
     G = case.controller.gain if case.controller is not None else np.zeros((4, 24))
-    u0 = case.controller.offset if case.controller is not None else np.zeros(4)
+    u0 = case.controller.offsets(t) if case.controller is not None else np.zeros((t.size, 4))
     u_dof = np.array([*D, DN_IN], dtype=np.int64) if case.devices.has_dampers else np.full(4, -1, np.int64)
     initial = case.initial
     if q0 is None and case.initial == "static":
         try:
-            q0f = static_equilibrium(p, sys_.active, 0.0, F[0], G, u0, u_dof)
+            q0f = static_equilibrium(p, sys_.active, 0.0, F[0], G, u0[0], u_dof)
         except (SolverError, np.linalg.LinAlgError):
             initial = "rest (no static equilibrium found)"
     u_lim = np.full(4, np.inf)
@@ -126,7 +126,7 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
     wind, tab, w0, dw, wts = _two_way_inputs(case, t)
     qh, vh, uh, fch, status, fail = newmark(p, pinned, case.dt_s, case.n_steps, F, q0f, v0f,
                                             np.ascontiguousarray(G, dtype=float), u_lim, u_dof,
-                                            MAX_DISPLACEMENT_M, np.asarray(u0, dtype=float),
+                                            MAX_DISPLACEMENT_M, np.ascontiguousarray(u0, dtype=float),
                                             wind, tab, w0, dw, wts)
     wall = time.perf_counter() - t0
     n_ok = t.size if status == 0 else max(fail, 0)

@@ -24,3 +24,22 @@ def test_the_split_recovers_a_periodic_part_and_a_vibration_of_known_size():
     # a series with no periodic part keeps all of it; a parked rotor has none to remove
     assert vibration_stats(ring, t, rpm)["vibration_std"] == pytest.approx(0.05, rel=0.02)
     assert vibration_stats(periodic, t, 0.0)["vibration_std"] == pytest.approx(np.std(periodic))
+
+
+def test_the_lqr_about_the_periodic_orbit_spends_no_force_in_steady_wind(nrel):
+    """In steady wind the passive periodic orbit is the whole response: a controller regulating
+    about it has nothing left to act on (the force is what the one-turn map's half-step mismatch
+    leaves), where the one about the static deflection fights the 1P sag."""
+    from reduced_model import simulate
+    from turbine.vibration import harmonic_1p
+    from validation.runs import RunOptions, build_case
+    amp = {}
+    for ref in ("mean_static", "periodic"):
+        o = RunOptions(device="atmd", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=120.0, aero="two-way",
+                       cable="consistent", weights="paper", lqr_reference=ref)
+        case, _, _ = build_case(nrel, o)
+        r = simulate(case)
+        k = r.t >= 40.0
+        amp[ref] = harmonic_1p(r.u[0][k], 12.1 * 2 * math.pi / 60 * r.t[k])[1]
+    assert amp["mean_static"] > 5e3
+    assert amp["periodic"] < 0.01 * amp["mean_static"]

@@ -71,6 +71,8 @@ class StateFeedback:
     gain: np.ndarray                  # (4, 24)
     design: str = ""                  # how it was designed (for the record)
     reference: np.ndarray | None = None
+    orbit: np.ndarray | None = None   # (n, 24) periodic reference over one period from t = 0 (replaces reference)
+    orbit_period_s: float = 0.0
 
     def __post_init__(self):
         g = np.asarray(self.gain, dtype=float)
@@ -80,13 +82,35 @@ class StateFeedback:
             raise ModelInputError("feedback gain holds NaN or Inf")
         if self.reference is not None and np.asarray(self.reference).shape != (24,):
             raise ModelInputError("feedback reference must have shape (24,)")
+        if self.orbit is not None:
+            o = np.asarray(self.orbit)
+            if o.ndim != 2 or o.shape[1] != 24 or o.shape[0] < 2 or not np.all(np.isfinite(o)):
+                raise ModelInputError(f"feedback orbit has shape {o.shape}, expected (n >= 2, 24), finite")
+            if not self.orbit_period_s > 0:
+                raise ModelInputError(f"feedback orbit period = {self.orbit_period_s:g} s must be > 0")
 
     @property
     def offset(self) -> np.ndarray:
-        """u0 = gain @ reference [N]."""
+        """u0 = gain @ reference [N] (with an orbit: its value at t = 0)."""
+        if self.orbit is not None:
+            return self.offsets(np.zeros(1))[0]
         if self.reference is None:
             return np.zeros(4)
         return np.asarray(self.gain) @ np.asarray(self.reference)
+
+    def offsets(self, t: np.ndarray) -> np.ndarray:
+        """u0(t) = gain @ x_ref(t) [N], (len(t), 4): the orbit (periodic, linear between its
+        samples) or the constant reference."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        if self.orbit is None:
+            return np.tile(self.offset, (t.size, 1))
+        o = np.asarray(self.orbit, dtype=float)
+        n = o.shape[0]
+        tau = np.mod(t, self.orbit_period_s) / self.orbit_period_s * n
+        i = np.floor(tau).astype(int) % n
+        w = (tau - np.floor(tau))[:, None]
+        x = (1.0 - w) * o[i] + w * o[(i + 1) % n]
+        return x @ np.asarray(self.gain).T
 
 
 @dataclass(frozen=True)
@@ -161,4 +185,7 @@ class Case:
         if self.controller is not None:
             h.update(np.ascontiguousarray(self.controller.gain).tobytes())
             h.update(np.ascontiguousarray(self.controller.offset).tobytes())
+            if self.controller.orbit is not None:
+                h.update(np.ascontiguousarray(self.controller.orbit).tobytes())
+                h.update(repr(self.controller.orbit_period_s).encode())
         return h.hexdigest()[:16]

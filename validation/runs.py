@@ -57,6 +57,7 @@ class RunOptions:
     design_seed: int | None = None        # seed of the loads the stroke-aware weights are tuned on (default seed + 1000)
     aero: str = "one-way"                 # 'two-way': the blades' own velocities in the inflow (turbine/aero_coupling.py)
     shear_exponent: float = DEFAULT_SHEAR_EXPONENT   # power-law shear of the mean wind (0: uniform)
+    lqr_reference: str = "mean_static"    # what the LQR regulates about: 'periodic' the passive orbit (docs/vibration.md)
 
     @property
     def design_seed_used(self) -> int:
@@ -71,6 +72,8 @@ class RunOptions:
             raise ModelInputError(f"--tuning = {self.tuning!r} is not one of {', '.join(TUNING_CHOICES)}")
         check_range("--tension", self.tension_n, 0.0, 1e7, "N")
         check_range("--shear", self.shear_exponent, 0.0, 1.0)
+        if self.lqr_reference not in ("mean_static", "periodic"):
+            raise ModelInputError(f"--lqr-reference = {self.lqr_reference!r} is not one of mean_static, periodic")
         if self.aero not in AERO_MODES:
             raise ModelInputError(f"--aero = {self.aero!r} is not one of {', '.join(AERO_MODES)}")
         if self.design_seed is not None:
@@ -161,7 +164,8 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
     _check_fits_the_blade(tb, o)
     case = Case(tb, dev, rpm=o.rpm, duration_s=o.duration_s, dt_s=o.dt_s, loads=loads.as_case_loads(),
                 cable_model=o.cable, aero=o.aero, meta=dict(wind_m_s=o.wind_m_s, ti=o.ti, seed=o.seed,
-                                               pitch_deg=loads.pitch_deg, tension_n=o.tension_n))
+                                               pitch_deg=loads.pitch_deg, tension_n=o.tension_n,
+                                               shear_exponent=o.shear_exponent))
     _check_time_step(case)
     if o.device == "tmd":
         from reduced_model.stability import floquet_stability
@@ -179,7 +183,7 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
         from reduced_model.design import design_lqr, stroke_aware_lqr
         t0 = time.perf_counter()
         if o.weights == "paper":
-            fb, _ = design_lqr(case, o.design)
+            fb, _ = design_lqr(case, o.design, reference=o.lqr_reference)
         else:
             if design_loads is None:
                 # a measured field (--bts) has one realization: the weights are tuned on it
@@ -189,9 +193,14 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
             # designed one-way: a two-way run gets the controller of the one-way run, so the two
             # differ by the aerodynamic coupling alone
             fb, rec = stroke_aware_lqr(replace(case, loads=design_loads.as_case_loads(), aero="one-way"),
-                                       design=o.design)
+                                       design=o.design, reference=o.lqr_reference)
             rec["design_seed"] = None if o.bts else o.design_seed_used
             info["stroke_aware"] = rec
+        if fb.orbit is not None and case.aero != "one-way":
+            # the orbit of the run's own aerodynamics (the design ran one-way): two-way damping
+            # moves the flap's periodic response a long way
+            from reduced_model.design import periodic_orbit
+            fb = replace(fb, orbit=periodic_orbit(case))
         case = replace(case, controller=fb)
         info["design"] = fb.design
         info["design_wall_s"] = time.perf_counter() - t0
