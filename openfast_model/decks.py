@@ -47,6 +47,12 @@ GLUE_DT_S = 0.005
 period); outputs at the case's dt."""
 
 
+LIN_AERO = {"frozen": -1, "quasi-steady": 0, "none": 0}
+"""AeroDyn's DBEMT_Mod for each linearization: -1 holds the induction at its operating point (the
+frozen wake, as our two-way loads), 0 lets the quasi-steady BEM respond; 'none' runs without
+AeroDyn (CompAero 0: the structure, gravity and rotation alone)."""
+
+
 @dataclass(frozen=True)
 class OpenFASTDeckOptions:
     preroll_s: float = PREROLL_S
@@ -58,6 +64,8 @@ class OpenFASTDeckOptions:
     hub_height_m: float = 90.0        # InflowWind's reference height of the power law
     output_dt_s: float | None = None  # [s] output step; None: the case's dt
     blade: str = "elastodyn"          # 'beamdyn': the turbine's BeamDyn deck for the blades (CompElast 2)
+    lin_times_s: tuple = ()           # [s] OpenFAST linearizes at these times (and stops at the last); () none
+    lin_aero: str = "frozen"          # linearized AeroDyn: 'frozen' induction (DBEMT_Mod -1), 'quasi-steady' (0), 'none'
 
 
 def _copy_polar(src: Path, dst: Path) -> None:
@@ -253,6 +261,10 @@ def _main(case, opt: OpenFASTDeckOptions, rho: float, compute_servo: bool) -> di
                WrVTK=0, VTK_type=2, VTK_fields=False, VTK_fps=15.0)
     for i in (1, 2, 3):
         fst[f"BDBldFile({i})"] = "unused"
+    if opt.lin_times_s:
+        # states only (no inputs, no outputs): the state matrix is what the modes need
+        fst.update(Linearize=True, NLinTimes=len(opt.lin_times_s), LinTimes=[float(x) for x in opt.lin_times_s],
+                   LinInputs=0, LinOutputs=0, TMax=float(max(opt.lin_times_s)), CompAero=0 if opt.lin_aero == "none" else 2)
     return fst
 
 
@@ -303,6 +315,10 @@ def write_decks(case, folder, opt: OpenFASTDeckOptions) -> Path:
     rho = float(aero.air_density)
     ed = _elastodyn(case, deck, opt)
     ad, ad_blade = _aerodyn(aero, rho)
+    if opt.lin_times_s:
+        if opt.lin_aero not in LIN_AERO:
+            raise ModelInputError(f"lin_aero = {opt.lin_aero!r} is not one of {', '.join(LIN_AERO)}")
+        ad["DBEMT_Mod"] = LIN_AERO[opt.lin_aero]
     has_dampers = case.devices.has_dampers
     fst_main = _main(case, opt, rho, compute_servo=True)
     ed_channels = ELASTODYN_CHANNELS

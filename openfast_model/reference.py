@@ -15,7 +15,8 @@ from turbine.errors import ModelInputError
 from .outputs import read_channels, result_from_outputs
 
 __all__ = ["REFERENCE_CASES", "SETTLE_S", "REFERENCE_OUTPUT_DT_S", "reference_blade", "reference_data_dir",
-           "load_reference", "available_references"]
+           "load_reference", "available_references", "LINEARIZATION_CASE", "LINEARIZATION_AERO",
+           "linearization_dir", "load_linearization"]
 
 REFERENCE_OUTPUT_DT_S = 0.02
 """[s] output step of the shipped files: 25 Hz Nyquist, 20 samples per period of the 3P and
@@ -76,3 +77,35 @@ def load_reference(name: str, folder: Path | None = None, turbine_name: str | No
                                params=dict(device=rec["device"], rpm=rec["rpm"], aero="openfast"),
                                meta=dict(openfast=rec["openfast"], reference=name, preroll_s=rec["preroll_s"]),
                                source=str(out))
+
+
+LINEARIZATION_CASE = dict(device="none", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=10.0, aero="two-way",
+                          shear_exponent=0.0)
+"""The case OpenFAST linearizes (openfast_model/linearization.py): 12 m/s steady and uniform (the
+steady state of `ccatmd frequencies --wind`, validation/damping.py: an axisymmetric rotor's
+collective modes), pitch 0, 12.1 rpm, ElastoDyn blades; the record length plays no part."""
+
+LINEARIZATION_AERO = ("frozen", "quasi-steady", "none")
+"""AeroDyn in the shipped linearizations: induction frozen, quasi-steady BEM, no aerodynamics."""
+
+
+def linearization_dir(aero: str, folder: Path | None = None) -> Path:
+    return (Path(folder) if folder else reference_data_dir()) / f"linearization_{aero}"
+
+
+def load_linearization(aero: str, folder: Path | None = None) -> dict:
+    """The shipped OpenFAST linearization with AeroDyn `aero` in multi-blade coordinates
+    (linearized_modes, plus 'named': named_modes, and 'record': how it was made)."""
+    from .linearization import linearized_modes, named_modes, read_linearizations
+    if aero not in LINEARIZATION_AERO:
+        raise ModelInputError(f"OpenFAST linearization {aero!r} is not one of {', '.join(LINEARIZATION_AERO)}")
+    where = linearization_dir(aero, folder)
+    rec_path = where / "linearization.json"
+    if not rec_path.is_file():
+        raise ModelInputError(f"no OpenFAST linearization {aero!r} in {where}")
+    rec = json.loads(rec_path.read_text())
+    if rec.get("options") != LINEARIZATION_CASE or rec.get("lin_aero") != aero:
+        raise ModelInputError(f"{rec_path}: made for {rec.get('options')} ({rec.get('lin_aero')}), the case is now "
+                              f"{LINEARIZATION_CASE} ({aero}); regenerate with scripts/openfast_references.py")
+    out = linearized_modes(read_linearizations(where, rec["root"]))
+    return dict(out, named=named_modes(out["modes"]), record=rec)

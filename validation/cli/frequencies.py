@@ -76,7 +76,27 @@ def run(args) -> tuple[int, dict]:
         out["models"][name] = entry
     if args.wind is not None:
         _damping(args, tb, rpm, models, out)
+        _openfast_beside(tb, rpm, args.wind, out)
     return EXIT_OK, out
+
+
+def _openfast_beside(tb, rpm: float, wind: float, out: dict) -> None:
+    """Where the steady state is the shipped OpenFAST linearization's (NREL 5 MW, its wind, rpm
+    and pitch), OpenFAST's rotor modes in multi-blade coordinates beside ours: with AeroDyn's
+    induction frozen (our two-way loads' assumption), quasi-steady, and without aerodynamics."""
+    from openfast_model.reference import LINEARIZATION_AERO, LINEARIZATION_CASE, load_linearization
+    pitch = out["models"][next(iter(out["models"]))].get("damping", {}).get("pitch_deg")
+    c = LINEARIZATION_CASE
+    if tb.operating.name != "NREL 5 MW" or abs(rpm - 12.1) > 1e-9 or abs(wind - c["wind_m_s"]) > 1e-9 or (
+            pitch is None or abs(pitch - c["pitch_deg"]) > 1e-9):
+        return
+    e = {"method": "OpenFAST v5.0.0 (ElastoDyn blades) linearized at 36 azimuths, multi-blade coordinates, "
+                   "azimuth-averaged; frequency_hz damped (as ours)", "rpm": rpm, "wind_m_s": wind, "pitch_deg": pitch}
+    for aero in LINEARIZATION_AERO:
+        lin = load_linearization(aero)
+        e[aero] = {m: {"frequency_hz": v["damped_frequency_hz"], "damping_ratio": v["damping_ratio"]}
+                   for m, v in lin["named"].items()}
+    out["openfast_linearization"] = e
 
 
 def _damping(args, tb, rpm, models, out):
@@ -116,3 +136,10 @@ def show(out) -> None:
             for m in ("edge", "flap"):
                 print(f"    {m:5s} {100 * e['damping']['parked'][m]['damping_ratio']:7.3f} % "
                       f"{100 * e['damping']['rotating'][m]['damping_ratio']:7.3f} %")
+    of = out.get("openfast_linearization")
+    if of:
+        print(f"OpenFAST linearization at {of['rpm']:g} rpm, {of['wind_m_s']:g} m/s, pitch {of['pitch_deg']:g} deg "
+              "(collective modes: Hz, damping ratio)")
+        for aero in ("frozen", "quasi-steady", "none"):
+            print(f"  {aero:13s}" + "".join(f"  {m} {of[aero][m]['frequency_hz']:.4f} Hz {100 * of[aero][m]['damping_ratio']:6.3f} %"
+                                            for m in ("edge", "flap") if m in of[aero]))
