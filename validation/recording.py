@@ -63,10 +63,10 @@ ROTOR_ROOT = "rotor"
 VIEW_RATE_HZ = 12.5
 """Rate of the series logged to a recording [Hz]: every mode of interest lies below 3 Hz (blade
 flap 0.7, edge 1.1, second flap about 2 Hz, tower 0.3 Hz), under half its Nyquist 6.25 Hz (11
-samples per edgewise period). The full validation logs 374 series, 2.8 million rows at this
-rate; a row costs about 14 bytes of row id, time and list offset after LZ4, plus its value, so
-what keeps the recording under 60 MB is float32 values, constant stretches by their two ends and
-the lighter 3D rotor (benchmarks/bench_outputs.py)."""
+samples per edgewise period). A row costs about 16 bytes of row id, time and list offset after
+LZ4, plus its values, so what keeps the full validation's recording (566 series with OpenFAST's)
+at 42 MB is a row per group of series, float32 values, constant stretches by their two ends and
+the lighter 3D rotor (benchmarks/README.md)."""
 
 
 ROTOR_RATE_HZ = 5.0
