@@ -74,3 +74,26 @@ def test_a_scalar_periodic_riccati_equation_matches_its_hamiltonian_solution():
     K = res.gain[:, 0, 0]
     assert K[0] > K[len(K) // 2]
     assert res.gain_at(T + 1e-9)[0, 0] == pytest.approx(K[0])
+
+
+def test_on_the_rotor_the_periodic_lqr_tends_to_the_multiblade_one(nrel):
+    """The reduced model's ATMD system at 12.1 rpm, Q = I, R = 1e-6 I: the periodic LQR (a
+    sampled-data design, held over each step) approaches the LQR designed in multi-blade
+    coordinates on the averaged system as its step shrinks (Stol et al. 2009 found the two
+    almost identical on a three-bladed rotor); at the paper's R = 1e-10 the closed loop is
+    faster than a 200-step hold and the two part (docs/vibration.md)."""
+    from reduced_model.model import system_for
+    from reduced_model.periodic_design import mbc_lqr_gain
+    from validation.runs import RunOptions, build_case
+    case, _, _ = build_case(nrel, RunOptions(device="atmd", duration_s=10.0, ti=0.0, weights="paper",
+                                             cable="consistent"))
+    s = system_for(case)
+    Q, R = np.eye(2 * s.n), 1e-6 * np.eye(4)
+    _, K_mbc = mbc_lqr_gain(s, Q, R)
+    ts = np.arange(24) * s.period_s / 24
+    diff = []
+    for steps in (200, 800):
+        per = periodic_lqr(s.state_matrix, s.input_state_matrix, Q, R, s.period_s, steps=steps)
+        assert np.all(np.abs(per.floquet_multipliers) < 1.0)
+        diff.append(max(np.linalg.norm(per.gain_at(t) - K_mbc(t)) / np.linalg.norm(K_mbc(t)) for t in ts))
+    assert diff[1] < 0.5 * diff[0] and diff[1] < 0.1

@@ -1,0 +1,101 @@
+"""LQR designs for the periodic rotor beside each other, judged by the closed loop's Floquet
+multipliers: frozen (A, B at t = 0), averaged over a revolution, in multi-blade coordinates on
+the averaged system (mapped back to the blades: a periodic gain), and the periodic LQR
+(turbine/periodic_lqr.py). Stol, Moll, Bir & Namik (AIAA 2009) found the direct periodic LQR
+and the multi-blade one almost identical for a three-bladed rotor; compare_designs measures it
+for ours."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from turbine.case import Case
+from turbine.lqr import lqr_design
+from turbine.periodic_lqr import periodic_lqr
+
+from .mbc import _blade_groups, coleman_matrix
+from .modal import monodromy
+from .model import system_for
+
+__all__ = ["mbc_transform", "mbc_lqr_gain", "compare_designs"]
+
+
+def mbc_transform(s, t: float):
+    """(P, P', Tu) at time t: states x = P z (blade trios in multi-blade coordinates, their
+    velocities carrying T'), inputs u = Tu w (the three blade actuators as a trio, the nacelle's
+    as it is)."""
+    T, Td = coleman_matrix(s, t)
+    n = s.n
+    P = np.zeros((2 * n, 2 * n))
+    P[:n, :n], P[n:, n:], P[n:, :n] = T, T, Td
+    Pd = np.zeros((2 * n, 2 * n))
+    Tdd = np.zeros((n, n))
+    for g in _blade_groups(s):
+        for i, row in enumerate(g):
+            a = s.omega * t + s.p[2] + 2 * math.pi * i / 3
+            Tdd[row, g[1]], Tdd[row, g[2]] = -s.omega**2 * math.cos(a), -s.omega**2 * math.sin(a)
+    Pd[:n, :n], Pd[n:, n:], Pd[n:, :n] = Td, Td, Tdd
+    psi0 = s.p[2]
+    Tu = np.eye(4)
+    for i in range(3):
+        a = s.omega * t + psi0 + 2 * math.pi * i / 3
+        Tu[i, :3] = (1.0, math.cos(a), math.sin(a))
+    return P, Pd, Tu
+
+
+def mbc_lqr_gain(s, Q, R, n_avg: int = 72):
+    """The LQR of the azimuth-averaged system in multi-blade coordinates, (K_mbc, K(t) callable):
+    z' = P^-1 (A P - P') z + P^-1 B Tu w, cost weights P'QP and Tu'RTu averaged too; on the
+    blades u = -Tu(t) K_mbc P(t)^-1 x."""
+    ts = np.arange(n_avg) * s.period_s / n_avg
+    Am = Bm = Qm = Rm = 0.0
+    for t in ts:
+        P, Pd, Tu = mbc_transform(s, t)
+        Pi = np.linalg.inv(P)
+        Am = Am + Pi @ (s.state_matrix(t) @ P - Pd) / n_avg
+        Bm = Bm + Pi @ s.input_state_matrix(t) @ Tu / n_avg
+        Qm = Qm + P.T @ Q @ P / n_avg
+        Rm = Rm + Tu.T @ R @ Tu / n_avg
+    d = lqr_design(Am, Bm, 0.5 * (Qm + Qm.T), 0.5 * (Rm + Rm.T))
+
+    def gain(t):
+        P, _, Tu = mbc_transform(s, t)
+        return Tu @ d.gain @ np.linalg.inv(P)
+    return d.gain, gain
+
+
+def _max_multiplier(s, K_of_t, steps: int) -> float:
+    mu = np.linalg.eigvals(monodromy(lambda t: s.state_matrix(t) - s.input_state_matrix(t) @ K_of_t(t),
+                                     s.period_s, 2 * s.n, steps))
+    return float(np.max(np.abs(mu)))
+
+
+def compare_designs(case: Case, alpha: float = 1.0, beta: float = 1e-10, steps: int = 200) -> dict:
+    """{design: {'max_floquet_multiplier', 'gain_norm' (the 1P mean of ||K(t)||), 'gain_variation'
+    (its largest relative departure from the mean gain over the turn)}} for frozen, averaged,
+    mbc and periodic, with Q = alpha I and R = beta I (the paper's Eq. 50); 'periodic_vs_mbc':
+    the largest relative difference of their gains over the turn."""
+    s = system_for(case)
+    n, m = 2 * s.n, 4
+    Q, R = alpha * np.eye(n), beta * np.eye(m)
+    ts = np.arange(steps) * s.period_s / steps
+    avg_A = np.mean([s.state_matrix(t) for t in ts], axis=0)
+    avg_B = np.mean([s.input_state_matrix(t) for t in ts], axis=0)
+    K_frozen = lqr_design(s.state_matrix(0.0), s.input_state_matrix(0.0), Q, R).gain
+    K_avg = lqr_design(avg_A, avg_B, Q, R).gain
+    _, K_mbc = mbc_lqr_gain(s, Q, R)
+    per = periodic_lqr(s.state_matrix, s.input_state_matrix, Q, R, s.period_s, steps=steps)
+    gains = {"frozen": lambda t: K_frozen, "averaged": lambda t: K_avg, "mbc": K_mbc, "periodic": per.gain_at}
+    out = {}
+    for name, K in gains.items():
+        table = np.array([K(t) for t in ts])
+        mean = table.mean(axis=0)
+        out[name] = {"max_floquet_multiplier": _max_multiplier(s, K, steps),
+                     "gain_norm": float(np.mean([np.linalg.norm(k) for k in table])),
+                     "gain_variation": float(max(np.linalg.norm(k - mean) for k in table) / np.linalg.norm(mean))}
+    tm = np.array([K_mbc(t) for t in ts])
+    tp = np.array([per.gain_at(t) for t in ts])
+    out["periodic_vs_mbc"] = float(max(np.linalg.norm(a - b) / np.linalg.norm(b) for a, b in zip(tm, tp)))
+    out["periodic_sweeps"] = per.periods_swept
+    return out
