@@ -51,7 +51,8 @@ def matrix_pencil(x: np.ndarray, dt: float, order: int = 16, samples_per_s: floa
     # amplitudes by least squares on the Vandermonde matrix (with the moving mean's gain)
     k = np.arange(n)[:, None]
     Z = z[None, :] ** k
-    scale = np.linalg.norm(Z, axis=0)             # growing and decaying columns on one scale
+    with np.errstate(over="ignore"):    # a spurious, fast-growing pole's norm overflows: its column drops out
+        scale = np.linalg.norm(Z, axis=0)             # growing and decaying columns on one scale
     a = np.linalg.lstsq(Z / scale, y.astype(complex), rcond=None)[0] / scale
     s = np.log(z.astype(complex)) / h
     out = []
