@@ -178,8 +178,8 @@ def add_control(p: argparse.ArgumentParser, *, limits: bool = True) -> None:
     g = p.add_argument_group("control")
     g.add_argument("--design", default="frozen", choices=("frozen", "averaged"),
                    help="LQR design model: frozen (default; the system at t = 0) or averaged over one rotor revolution")
-    g.add_argument("--lqr-reference", default="mean_static", choices=("mean_static", "periodic"),
-                   help="what the LQR regulates about: mean_static (default; the static deflection under the mean "
+    g.add_argument("--lqr-reference", default="mean-static", choices=("mean-static", "periodic"),
+                   help="what the LQR regulates about: mean-static (default; the static deflection under the mean "
                         "loads) or periodic (the passive structure's periodic orbit under gravity and the mean loads: "
                         "the feedback acts on the vibration only, docs/vibration.md)")
     if limits:
@@ -211,7 +211,7 @@ def run_options(args, **loads):
         tuning=TUNINGS[args.tuning], rotation_corrected=args.rotation_corrected,
         tmd_frequency_rad_s=_tmd_frequency_rad_s(args), mass_ratio=args.mass_ratio,
         location_fraction=args.location, design=getattr(args, "design", d.design),
-        lqr_reference=getattr(args, "lqr_reference", d.lqr_reference),
+        lqr_reference=getattr(args, "lqr_reference", d.lqr_reference).replace("-", "_"),
         weights=getattr(args, "weights", d.weights), stroke_limit_m=getattr(args, "stroke_limit", d.stroke_limit_m),
         force_limit_n=getattr(args, "force_limit", d.force_limit_n),
         wind_m_s=getattr(args, "wind", d.wind_m_s), ti=getattr(args, "ti", d.ti),
