@@ -150,8 +150,18 @@ def _jacobian(Mf, Cf, Kf, Jc, G, u_dof, sat, cq, cv, S):
 
 
 @nb.njit(cache=True, fastmath=_FAST)
+def _held_periodic_force(dG, idx, q, v, out):
+    """out = dG[idx] [q; v]: the periodic part of the feedback from the step's start state."""
+    for k in range(4):
+        s = 0.0
+        for j in range(_N):
+            s += dG[idx, k, j] * q[j] + dG[idx, k, _N + j] * v[j]
+        out[k] = s
+
+
+@nb.njit(cache=True, fastmath=_FAST)
 def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u0,
-            wind, tab, tab_w0, tab_dw, wts):
+            wind, tab, tab_w0, tab_dw, wts, dG, dG_idx):
     """Integrate n_steps of size dt [s] from t = 0 over the 12 DOFs.
 
     p: parameter vector; pinned: (12,) bool, DOFs held at zero (absent dampers); F_ext:
@@ -159,7 +169,9 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     state; G: (4, 24) gain on [q; q'] (zeros = no control); u_limit: (4,) [N]; u_dof: (4,) DOF
     of each actuator (-1 = absent); max_abs: divergence bound on |q| [m]; u0: (n_steps+1, 4)
     command offset at each step [N], u = sat(u0 - G x) (u0 = G x_ref regulates about a
-    reference state x_ref, constant or a periodic orbit).
+    reference state x_ref, constant or a periodic orbit). dG (n_tab, 4, 24), dG_idx (n_steps+1,):
+    a periodic gain's departure from G at each step (no rows: none), applied to the state at the
+    step's start (held over the step, as a digital controller; G itself stays implicit).
     Two-way aerodynamics (turbine/aero_coupling.py): wind (n_steps+1, 3, n_s) the station winds
     [m/s] (no rows: one-way), tab (n_s, n_u, 4) the section derivatives on the wind grid tab_w0 +
     k tab_dw, wts (n_s, 9) the modal weights; the damping is implicit, its change from t = 0
@@ -226,10 +238,14 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     _system_aero(0.0, 0, p, pinned, Mf, Cf, Kf, ff, wind, tab, tab_w0, tab_dw, wts, d_aero, Ca)
     fc[:] = 0.0
     mx.cable_forces(q, p, fc, Jc, False)
+    periodic_gain = dG.shape[0] > 0
+    u_per = np.zeros(4)
+    if periodic_gain:
+        _held_periodic_force(dG, dG_idx[0], q, v, u_per)
     for k in range(4):
         u[k] = 0.0
         if has_ctrl and u_dof[k] >= 0:
-            s = u0[0, k]
+            s = u0[0, k] - u_per[k]
             for j in range(_N):
                 s -= G[k, j] * q[j] + G[k, _N + j] * v[j]
             u[k] = min(max(s, -u_limit[k]), u_limit[k])
@@ -306,6 +322,8 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     fail = -1
     for step in range(1, NT):
         t = step * dt
+        if periodic_gain:
+            _held_periodic_force(dG, dG_idx[step - 1], q, v, u_per)
         _system_aero(t, step, p, pinned, Mf, Cf, Kf, ff, wind, tab, tab_w0, tab_dw, wts, d_aero, Ca)
         for i in range(_N):
             qs[i] = q[i] + dt * v[i] + (0.5 - _BETA) * dt * dt * a[i]
@@ -367,7 +385,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
                 sat[k] = False
                 if has_ctrl and u_dof[k] >= 0:
                     if it == 0:
-                        s = u0[step, k]
+                        s = u0[step, k] - u_per[k]
                         for j in range(_N):
                             s -= G[k, j] * q1[j] + G[k, _N + j] * v1[j]
                     else:   # u is linear in a1: update by -Gc da

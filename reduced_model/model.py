@@ -89,6 +89,17 @@ def static_equilibrium(p: np.ndarray, active: np.ndarray, t: float, F: np.ndarra
     raise SolverError("static equilibrium did not converge (cable nonlinearity)", float(t))
 
 
+def _periodic_gain(case: Case, t: np.ndarray):
+    """(dG (n, 4, 24), index of each step) of a periodic gain, or empty arrays."""
+    c = case.controller
+    if c is None or c.gain_table is None:
+        return np.zeros((0, 4, 24)), np.zeros(t.size, dtype=np.int64)
+    dG = np.ascontiguousarray(np.asarray(c.gain_table, dtype=float) - np.asarray(c.gain)[None])
+    n = dG.shape[0]
+    idx = (np.floor(np.mod(t, c.gain_period_s) / c.gain_period_s * n).astype(np.int64)) % n
+    return dG, idx
+
+
 def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = None,
              raise_on_failure: bool = False) -> SimulationResult:
     """Integrate the case (Newmark average acceleration, see integrator.py).
@@ -127,7 +138,7 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
     qh, vh, uh, fch, status, fail = newmark(p, pinned, case.dt_s, case.n_steps, F, q0f, v0f,
                                             np.ascontiguousarray(G, dtype=float), u_lim, u_dof,
                                             MAX_DISPLACEMENT_M, np.ascontiguousarray(u0, dtype=float),
-                                            wind, tab, w0, dw, wts)
+                                            wind, tab, w0, dw, wts, *_periodic_gain(case, t))
     wall = time.perf_counter() - t0
     n_ok = t.size if status == 0 else max(fail, 0)
     message = ""

@@ -18,7 +18,7 @@ from .mbc import _blade_groups, coleman_matrix
 from .modal import monodromy
 from .model import system_for
 
-__all__ = ["mbc_transform", "mbc_lqr_gain", "compare_designs"]
+__all__ = ["mbc_transform", "mbc_lqr_gain", "compare_designs", "periodic_feedback"]
 
 
 def mbc_transform(s, t: float):
@@ -99,3 +99,28 @@ def compare_designs(case: Case, alpha: float = 1.0, beta: float = 1e-10, steps: 
     out["periodic_vs_mbc"] = float(max(np.linalg.norm(a - b) / np.linalg.norm(b) for a, b in zip(tm, tp)))
     out["periodic_sweeps"] = per.periods_swept
     return out
+
+
+def periodic_feedback(case: Case, kind: str, alpha: float = 1.0, beta: float = 1e-10, steps: int = 200,
+                      q_weights: np.ndarray | None = None, orbit: np.ndarray | None = None):
+    """A StateFeedback with a periodic gain: kind 'mbc' (the multi-blade LQR mapped back to the
+    blades) or 'periodic' (the periodic LQR), tabulated at `steps` a turn, its mean as the
+    implicit gain and its departure held over each model step (turbine/case.py); about `orbit`
+    if given (reduced_model/design.py::periodic_orbit)."""
+    from turbine.case import StateFeedback
+    from turbine.errors import ModelInputError
+    s = system_for(case)
+    n = 2 * s.n
+    Q = np.diag(q_weights) if q_weights is not None else alpha * np.eye(n)
+    R = beta * np.eye(4)
+    ts = np.arange(steps) * s.period_s / steps
+    if kind == "mbc":
+        _, K = mbc_lqr_gain(s, Q, R)
+        table = np.array([s.embed_gain(K(t)) for t in ts])
+    elif kind == "periodic":
+        per = periodic_lqr(s.state_matrix, s.input_state_matrix, Q, R, s.period_s, steps=steps)
+        table = np.array([s.embed_gain(k) for k in per.gain])
+    else:
+        raise ModelInputError(f"periodic gain kind = {kind!r} is not one of mbc, periodic")
+    return StateFeedback(table.mean(axis=0), f"LQR {kind} (periodic gain), alpha={alpha:g}, beta={beta:g}",
+                         None, orbit, s.period_s if orbit is not None else 0.0, table, s.period_s)

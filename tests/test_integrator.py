@@ -21,7 +21,7 @@ def _run(p, pinned, dt, T, q0, v0=None, F=None, G=None):
     F = np.zeros((n + 1, 12)) if F is None else F
     G = NO_U[0] if G is None else G
     return newmark(p, pinned, dt, n, F, q0, np.zeros(12) if v0 is None else v0, G, NO_U[1], NO_U[2], 1e3,
-                   np.zeros((n + 1, 4)), *one_way_arguments())
+                   np.zeros((n + 1, 4)), *one_way_arguments(), np.zeros((0, 4, 24)), np.zeros(n + 1, np.int64))
 
 
 def _energy(p, pinned, q, v):

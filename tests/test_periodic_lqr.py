@@ -97,3 +97,46 @@ def test_on_the_rotor_the_periodic_lqr_tends_to_the_multiblade_one(nrel):
         assert np.all(np.abs(per.floquet_multipliers) < 1.0)
         diff.append(max(np.linalg.norm(per.gain_at(t) - K_mbc(t)) / np.linalg.norm(K_mbc(t)) for t in ts))
     assert diff[1] < 0.5 * diff[0] and diff[1] < 0.1
+
+
+def test_a_constant_gain_table_runs_as_the_constant_gain(nrel):
+    """The periodic-gain path of both models' feedback: a table equal to the gain at every step
+    leaves the reduced model's run as the constant gain's, to the last bit."""
+    from dataclasses import replace
+
+    from reduced_model import simulate
+    from validation.runs import RunOptions, build_case
+    case, _, _ = build_case(nrel, RunOptions(device="atmd", duration_s=20.0, ti=0.1, weights="paper"))
+    fb = case.controller
+    table = np.repeat(np.asarray(fb.gain)[None], 50, axis=0)
+    a = simulate(case)
+    b = simulate(replace(case, controller=replace(fb, gain_table=table, gain_period_s=60 / 12.1)))
+    np.testing.assert_array_equal(a.q, b.q)
+    np.testing.assert_array_equal(a.u, b.u)
+
+
+def test_periodic_and_multiblade_lqr_reduce_the_vibration_alike(nrel):
+    """The issue's criterion: the periodic LQR and the multi-blade LQR, run in the reduced model
+    on the same turbulent case about the same periodic orbit, reduce the in-plane vibration
+    within 2 points of each other (Q = I, R = 1e-6 I; 120 s, TI 10 %, two-way)."""
+    from dataclasses import replace
+
+    from reduced_model import simulate
+    from reduced_model.design import periodic_orbit
+    from reduced_model.periodic_design import periodic_feedback
+    from turbine.vibration import vibration_stats
+    from validation.runs import RunOptions, build_case
+    o = RunOptions(device="atmd", wind_m_s=12.0, ti=0.1, seed=7, pitch_deg=0.0, duration_s=120.0, aero="two-way",
+                   cable="consistent", weights="paper")
+    case, _, _ = build_case(nrel, o)
+    none, _, _ = build_case(nrel, replace(o, device="none"))
+
+    def vib(res):
+        k = res.t >= 30.0
+        return vibration_stats(res.dof("q1_in")[k], res.t[k], 12.1)["vibration_std"]
+    v0 = vib(simulate(none))
+    orbit = periodic_orbit(case)
+    red = {kind: 100 * (1 - vib(simulate(replace(case, controller=periodic_feedback(case, kind, beta=1e-6,
+                                                                                   orbit=orbit)))) / v0)
+           for kind in ("mbc", "periodic")}
+    assert abs(red["mbc"] - red["periodic"]) < 2.0, red

@@ -73,6 +73,8 @@ class StateFeedback:
     reference: np.ndarray | None = None
     orbit: np.ndarray | None = None   # (n, 24) periodic reference over one period from t = 0 (replaces reference)
     orbit_period_s: float = 0.0
+    gain_table: np.ndarray | None = None   # (n, 4, 24) a periodic gain over one period from t = 0 (gain: its mean)
+    gain_period_s: float = 0.0
 
     def __post_init__(self):
         g = np.asarray(self.gain, dtype=float)
@@ -88,6 +90,18 @@ class StateFeedback:
                 raise ModelInputError(f"feedback orbit has shape {o.shape}, expected (n >= 2, 24), finite")
             if not self.orbit_period_s > 0:
                 raise ModelInputError(f"feedback orbit period = {self.orbit_period_s:g} s must be > 0")
+        if self.gain_table is not None:
+            gt = np.asarray(self.gain_table)
+            if gt.ndim != 3 or gt.shape[1:] != (4, 24) or not np.all(np.isfinite(gt)) or not self.gain_period_s > 0:
+                raise ModelInputError(f"periodic gain table has shape {gt.shape} (expected (n, 4, 24), finite) and "
+                                      f"period {self.gain_period_s:g} s (> 0)")
+
+    def gain_at(self, t: float) -> np.ndarray:
+        """K(t) (4, 24): the table's step at t (periodic), or the constant gain."""
+        if self.gain_table is None:
+            return np.asarray(self.gain)
+        n = len(self.gain_table)
+        return np.asarray(self.gain_table)[int(np.floor((t % self.gain_period_s) / self.gain_period_s * n)) % n]
 
     @property
     def offset(self) -> np.ndarray:
@@ -185,6 +199,8 @@ class Case:
         if self.controller is not None:
             h.update(np.ascontiguousarray(self.controller.gain).tobytes())
             h.update(np.ascontiguousarray(self.controller.offset).tobytes())
+            if self.controller.gain_table is not None:
+                h.update(np.ascontiguousarray(self.controller.gain_table).tobytes())
             if self.controller.orbit is not None:
                 h.update(np.ascontiguousarray(self.controller.orbit).tobytes())
                 h.update(repr(self.controller.orbit_period_s).encode())
