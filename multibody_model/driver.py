@@ -189,7 +189,8 @@ class StepDriver:
             u = (self.controller.offsets(self.t_now)[0] if self.controller.orbit is not None else self.u_off) \
                 - self.G_exp @ x
             if self.controller.gain_table is not None:     # the periodic part, from the step's start state
-                u = u - (self.controller.gain_at(self.t_now) - self.G) @ x
+                x_ref = self.controller.reference_at(self.t_now)[0]
+                u = u - (self.controller.gain_at(self.t_now) - self.G) @ (x - x_ref)
             if np.any(np.isfinite(self.u_lim)):
                 u = np.clip(u, -self.u_lim, self.u_lim)
             self.u_explicit = u

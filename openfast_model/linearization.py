@@ -41,6 +41,8 @@ _DERIVATIVE = "First time derivative of "
 
 def linearization_times(rpm: float, settle_s: float = LIN_SETTLE_S, n: int = N_AZIMUTH) -> tuple:
     """[s] n times a revolution apart by 1/n, from settle_s on."""
+    if not rpm > 0:
+        raise ModelInputError(f"--rpm {rpm:g}: OpenFAST's linearization over a revolution needs a turning rotor")
     period = 60.0 / rpm
     return tuple(settle_s + k * period / n for k in range(n))
 
@@ -182,8 +184,9 @@ def named_modes(modes: list[dict]) -> dict:
     splits into the rotating frequency -/+ the rotor's."""
     out = {}
     for dof, word in (("edge", "edgewise"), ("flap", "flapwise")):
-        coll = [m for m in modes if word in m["coordinate"] and m["coordinate"].endswith("collective")]
-        whirl = sorted((m for m in modes if word in m["coordinate"] and m["coordinate"].endswith(("cos", "sin"))),
+        first = f"1st {word}"       # the first mode shape's coordinates only (a 2nd flap DOF is another mode)
+        coll = [m for m in modes if m["coordinate"].startswith(first) and m["coordinate"].endswith("collective")]
+        whirl = sorted((m for m in modes if m["coordinate"].startswith(first) and m["coordinate"].endswith(("cos", "sin"))),
                        key=lambda m: m["frequency_hz"])
         if coll:
             out[dof] = max(coll, key=lambda m: m["share"])

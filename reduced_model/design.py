@@ -53,44 +53,52 @@ def mean_static_reference(case: Case) -> np.ndarray:
     return np.concatenate([q, np.zeros(12)])
 
 
-def periodic_orbit(case: Case, samples: int = ORBIT_SAMPLES, iterations: int = 3) -> np.ndarray:
+def periodic_orbit(case: Case, samples: int = ORBIT_SAMPLES, max_iterations: int = 5,
+                   tol: float = 1e-8) -> np.ndarray:
     """The passive system's periodic response to gravity and the mean loads, [q; q'] (samples,
     24) over one revolution from the case's t = 0: the case with no controller (the dampers on
     their passive springs and dashpots) in steady wind at the case's mean wind and shear (the
     loads' azimuth-synchronous part). Found by shooting, not by running it out: an active damper
     has little or no passive damping of its own, so a run from rest would ring forever. The map
-    x(0) -> x(T) over one turn is linear but for the cable; its fixed point x(T) = x(0) is
-    found by Newton's method with the one-turn map's Jacobian from the unit responses
-    (iterations: for the cable's nonlinearity). The controller regulates the deviation from this
-    orbit (what turbulence adds); its feed-forward part is zero, since the orbit is what the
-    structure does with no actuator force."""
+    x(0) -> x(T) over one turn (x(T) interpolated between the two steps around T) is linear but
+    for the cable; its fixed point is found by Newton's method with the map's Jacobian from the
+    unit responses, to tol relative. The controller regulates the deviation from this orbit
+    (what turbulence adds); its feed-forward part is zero, since the orbit is what the structure
+    does with no actuator force."""
     from dataclasses import replace as dc_replace
 
     from turbine.loads import DEFAULT_SHEAR_EXPONENT, make_loads
 
     from .model import simulate
     s = system_for(case)
-    if s.omega <= 0:
+    if not s.omega > 0:
         raise ModelInputError("a periodic reference needs a turning rotor (rpm > 0)")
+    T = s.period_s
     meta = case.meta or {}
-    steps = int(round(s.period_s / case.dt_s))            # one turn to within half a step (0.1 deg)
+    steps = int(np.ceil(T / case.dt_s - 1e-9))
     wind = float(meta.get("wind_m_s", 0.0) or 0.0)
     loads = None
     if wind > 0 and case.loads is not None:
         loads = make_loads(case.turbine, wind, 0.0, 0, steps * case.dt_s, case.dt_s, case.rpm, meta.get("pitch_deg"),
-                           shear_exponent=float(meta.get("shear_exponent", DEFAULT_SHEAR_EXPONENT))).as_case_loads()
+                           shear_exponent=float(meta.get("shear_exponent", DEFAULT_SHEAR_EXPONENT)),
+                           azimuth0_rad=case.azimuth0_rad, allow_beyond_cut_out=True).as_case_loads()
     one_turn = dc_replace(case, controller=None, duration_s=steps * case.dt_s, loads=loads,
                           aero=case.aero if loads is not None else "one-way")
     n = s.n
+
+    def at_T(r):
+        return np.concatenate([[np.interp(T, r.t, row) for row in r.q], [np.interp(T, r.t, row) for row in r.qd]])
 
     def turn(x0):
         r = simulate(one_turn, q0=x0[:n], v0=x0[n:])
         if r.failed:
             raise ModelInputError(f"the passive periodic orbit could not be found: {r.message}")
-        return r, np.concatenate([r.q[:, -1], r.qd[:, -1]])
+        return r, at_T(r)
     x0 = np.zeros(2 * n)
-    for _ in range(iterations):
+    for _ in range(max_iterations):
         r, xT = turn(x0)
+        if np.linalg.norm(xT - x0) <= tol * max(1.0, np.linalg.norm(x0)):
+            break
         J = np.empty((2 * n, 2 * n))
         for i in range(2 * n):
             h = 1e-3 * max(1.0, abs(x0[i]))
@@ -98,8 +106,12 @@ def periodic_orbit(case: Case, samples: int = ORBIT_SAMPLES, iterations: int = 3
             e[i] += h
             J[:, i] = (turn(e)[1] - xT) / h
         x0 = x0 + np.linalg.solve(J - np.eye(2 * n), -(xT - x0))
-    r, _ = turn(x0)
-    ts = np.arange(samples) * r.t[-1] / samples
+    else:
+        r, xT = turn(x0)
+        if np.linalg.norm(xT - x0) > 1e3 * tol * max(1.0, np.linalg.norm(x0)):
+            raise ModelInputError("the passive periodic orbit did not converge (the one-turn map has no fixed point "
+                                  "near rest: is a damper tuned to 1P?)")
+    ts = np.arange(samples) * T / samples
     x = np.zeros((samples, 24))
     for j, name in enumerate(r.dof_names):
         full = ALL_DOFS.index(name)
@@ -115,7 +127,8 @@ def design_lqr(case: Case, design: str = "frozen", t0: float = 0.0, alpha: float
 
     reference: 'mean_static' regulates deviations from the static deflection under the mean
     loads (an internal actuator cannot change a static deflection; fighting it only costs
-    stroke), 'zero' regulates the absolute state as written in Eq. 35.
+    stroke), 'zero' regulates the absolute state as written in Eq. 35, 'periodic' the deviation
+    from the passive periodic orbit (periodic_orbit; `orbit` gives one already found).
     """
     if reference not in REFERENCES:
         raise ModelInputError(f"reference = {reference!r} is not one of {', '.join(REFERENCES)}")

@@ -100,6 +100,23 @@ def _periodic_gain(case: Case, t: np.ndarray):
     return dG, idx
 
 
+def _command_offsets(case: Case, t: np.ndarray) -> np.ndarray:
+    """u0 at each step (n_t, 4): u = u0 - G x - dG_held x must be -K(t) (x - x_ref(t)), so u0
+    holds G x_ref(t) and, with a periodic gain, the held departure's dG(t_prev) x_ref(t_prev)
+    (the integrator applies dG from the step's start state: t = 0 at step 0, the previous step's
+    time after)."""
+    c = case.controller
+    if c is None:
+        return np.zeros((t.size, 4))
+    u0 = c.offsets(t)
+    if c.gain_table is not None:
+        dG, idx = _periodic_gain(case, t)
+        prev = np.concatenate([[0], np.arange(t.size - 1)])
+        x_prev = c.reference_at(t[prev])
+        u0 = u0 + np.einsum("kij,kj->ki", dG[idx[prev]], x_prev)
+    return u0
+
+
 def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = None,
              raise_on_failure: bool = False) -> SimulationResult:
     """Integrate the case (Newmark average acceleration, see integrator.py).
@@ -121,7 +138,7 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
     if v0 is not None:
         v0f[sys_.active] = v0
     G = case.controller.gain if case.controller is not None else np.zeros((4, 24))
-    u0 = case.controller.offsets(t) if case.controller is not None else np.zeros((t.size, 4))
+    u0 = _command_offsets(case, t)
     u_dof = np.array([*D, DN_IN], dtype=np.int64) if case.devices.has_dampers else np.full(4, -1, np.int64)
     initial = case.initial
     if q0 is None and case.initial == "static":

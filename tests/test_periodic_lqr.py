@@ -140,3 +140,28 @@ def test_periodic_and_multiblade_lqr_reduce_the_vibration_alike(nrel):
                                                                                    orbit=orbit)))) / v0)
            for kind in ("mbc", "periodic")}
     assert abs(red["mbc"] - red["periodic"]) < 2.0, red
+
+
+def test_about_the_orbit_a_periodic_gain_spends_no_force_in_steady_wind(nrel):
+    """In steady wind the passive orbit is the whole response, so a controller about it, with a
+    constant or a periodic gain, has nothing to act on: its 1P force is under 0.1 % of the same
+    design's about the static deflection (which fights the sag)."""
+    import math
+    from dataclasses import replace
+
+    from reduced_model import simulate
+    from reduced_model.design import design_lqr, periodic_orbit
+    from reduced_model.periodic_design import periodic_feedback
+    from turbine.vibration import harmonic_1p
+    from validation.runs import RunOptions, build_case
+    case, _, _ = build_case(nrel, RunOptions(device="atmd", wind_m_s=12.0, ti=0.0, pitch_deg=0.0, duration_s=60.0,
+                                             aero="two-way", cable="consistent", weights="paper"))
+    orbit = periodic_orbit(case)
+
+    def force_1p(fb):
+        r = simulate(replace(case, controller=fb))
+        k = r.t >= 30.0
+        return harmonic_1p(r.u[0][k], 12.1 * 2 * math.pi / 60 * r.t[k])[1]
+    static = force_1p(design_lqr(case, "averaged", beta=1e-6)[0])
+    for kind in ("mbc", "periodic"):
+        assert force_1p(periodic_feedback(case, kind, beta=1e-6, orbit=orbit)) < 1e-3 * static, kind

@@ -43,3 +43,9 @@ def test_the_lqr_about_the_periodic_orbit_spends_no_force_in_steady_wind(nrel):
         amp[ref] = harmonic_1p(r.u[0][k], 12.1 * 2 * math.pi / 60 * r.t[k])[1]
     assert amp["mean_static"] > 5e3
     assert amp["periodic"] < 0.01 * amp["mean_static"]
+
+
+def test_a_record_too_short_to_split_gets_no_split():
+    t = np.arange(0, 30.0, 0.01)         # 6 revolutions at 12.1 rpm
+    s = vibration_stats(np.sin(t), t, 12.1)
+    assert s["vibration_std"] is None and s["periodic_std"] is None

@@ -64,10 +64,12 @@ class GeneralizedLoads:
 
 @dataclass(frozen=True)
 class StateFeedback:
-    """u = -gain @ ([q; q'] - reference) over the 12 reduced DOFs (Eq. 35); forces [N] on
-    ua1, ua2, ua3, uan. reference (24,) is the state regulated about (default zero): the
-    static deflection under the mean loads, so the actuators do not fight a static deflection
-    that an internal force cannot change."""
+    """u = -K(t) ([q; q'] - x_ref(t)) over the 12 reduced DOFs (Eq. 35); forces [N] on ua1,
+    ua2, ua3, uan. K is `gain`, or with a gain_table the table's step at t (gain then its mean:
+    the models keep the mean implicit and hold the departure over each step from the step's
+    start state). x_ref is `reference` (24,), default zero: the static deflection under the mean
+    loads, so the actuators do not fight a static deflection an internal force cannot change;
+    or the periodic `orbit` (the passive structure's response to gravity and the mean loads)."""
     gain: np.ndarray                  # (4, 24)
     design: str = ""                  # how it was designed (for the record)
     reference: np.ndarray | None = None
@@ -112,19 +114,26 @@ class StateFeedback:
             return np.zeros(4)
         return np.asarray(self.gain) @ np.asarray(self.reference)
 
-    def offsets(self, t: np.ndarray) -> np.ndarray:
-        """u0(t) = gain @ x_ref(t) [N], (len(t), 4): the orbit (periodic, linear between its
-        samples) or the constant reference."""
+    def reference_at(self, t: np.ndarray) -> np.ndarray:
+        """x_ref(t) (len(t), 24): the orbit (periodic, linear between its samples), the constant
+        reference, or zero."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         if self.orbit is None:
-            return np.tile(self.offset, (t.size, 1))
+            ref = np.zeros(24) if self.reference is None else np.asarray(self.reference, dtype=float)
+            return np.tile(ref, (t.size, 1))
         o = np.asarray(self.orbit, dtype=float)
         n = o.shape[0]
         tau = np.mod(t, self.orbit_period_s) / self.orbit_period_s * n
         i = np.floor(tau).astype(int) % n
         w = (tau - np.floor(tau))[:, None]
-        x = (1.0 - w) * o[i] + w * o[(i + 1) % n]
-        return x @ np.asarray(self.gain).T
+        return (1.0 - w) * o[i] + w * o[(i + 1) % n]
+
+    def offsets(self, t: np.ndarray) -> np.ndarray:
+        """u0(t) = gain @ x_ref(t) [N], (len(t), 4), with the (mean) gain."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        if self.orbit is None:
+            return np.tile(self.offset, (t.size, 1))
+        return self.reference_at(t) @ np.asarray(self.gain).T
 
 
 @dataclass(frozen=True)
@@ -201,6 +210,7 @@ class Case:
             h.update(np.ascontiguousarray(self.controller.offset).tobytes())
             if self.controller.gain_table is not None:
                 h.update(np.ascontiguousarray(self.controller.gain_table).tobytes())
+                h.update(repr(self.controller.gain_period_s).encode())
             if self.controller.orbit is not None:
                 h.update(np.ascontiguousarray(self.controller.orbit).tobytes())
                 h.update(repr(self.controller.orbit_period_s).encode())

@@ -113,8 +113,9 @@ def periodic_lqr(A_of_t, B_of_t, Q, R, period_s: float, steps: int = 200, tol: f
     equation per step, quadratic convergence) takes over: a lightly controlled mode, which
     slows the plain sweep to its multiplier squared per period, costs it nothing. Stops when
     P(0) changes by less than tol relative."""
-    if steps < 2 or period_s <= 0:
-        raise ModelInputError(f"periodic LQR: steps = {steps} must be >= 2 and period = {period_s:g} s > 0")
+    if steps < 2 or not 0 < period_s < np.inf:
+        raise ModelInputError(f"periodic LQR: steps = {steps} must be >= 2 and the period = {period_s:g} s finite "
+                              "and > 0 (a turning rotor)")
     h = period_s / steps
     Q, R = np.asarray(Q, dtype=float), np.asarray(R, dtype=float)
     disc = [discretize_step(np.asarray(A_of_t((k + 0.5) * h)), np.asarray(B_of_t((k + 0.5) * h)), Q, R, h)

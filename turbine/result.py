@@ -79,7 +79,7 @@ class SimulationResult:
                                       **vibration_stats(self.dof("q1_out"), self.t, rpm)}}
         strokes = [self.dof(n) for n in ("d1", "d2", "d3") if n in self.dof_names]
         out["stroke_max_m"] = float(max(np.max(np.abs(s)) for s in strokes)) if strokes else 0.0
-        if strokes:      # blade 1's stroke: what its periodic part uses, and the vibration's std
+        if strokes:      # blade 1's stroke: what its periodic part uses, and the vibration's std (None if short)
             sv = vibration_stats(strokes[0], self.t, rpm)
             out["stroke_periodic_p2p_m"], out["stroke_vibration_std_m"] = sv["periodic_p2p"], sv["vibration_std"]
         out["force_max_N"] = float(np.max(np.abs(self.u))) if self.u.size else 0.0

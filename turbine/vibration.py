@@ -14,11 +14,17 @@ import numpy as np
 
 from .constants import RPM_TO_RAD_S
 
-__all__ = ["N_HARMONICS", "harmonic_1p", "azimuth_synchronous_mean", "vibration_stats"]
+__all__ = ["N_HARMONICS", "MIN_REVOLUTIONS", "harmonic_1p", "azimuth_synchronous_mean", "vibration_stats"]
 
 N_HARMONICS = 12
 """Harmonics of the periodic part: to 12P (2.4 Hz at 12.1 rpm), above the edgewise mode's 1.1 Hz
 and the 3P and 6P of the rotor's loads."""
+
+MIN_REVOLUTIONS = 10
+"""The shortest record split [revolutions]: the fit's 2 N_HARMONICS + 1 = 25 terms also take a
+share of a broadband vibration's variance below 12P of about 25 / (2 x 12P x D), D the record
+[s]: 1 % at 600 s, 10 % at 10 revolutions (50 s at 12.1 rpm; a narrow 1.1 Hz ring loses 1 % of
+its std there, 44 % at 1.2 revolutions). Shorter records get no split (None)."""
 
 
 def harmonic_1p(x: np.ndarray, psi: np.ndarray) -> tuple[float, float, float]:
@@ -42,11 +48,13 @@ def azimuth_synchronous_mean(x: np.ndarray, psi: np.ndarray, n_harmonics: int = 
 def vibration_stats(x: np.ndarray, t: np.ndarray, rpm: float) -> dict:
     """{'periodic_std', 'periodic_p2p', 'vibration_std', 'vibration_p2p'} of a series [its unit]:
     the azimuth-synchronous part (about its mean) and the rest. The azimuth's origin plays no
-    part (the Fourier series spans the same functions for any). rpm 0 or a record shorter than a
-    revolution: all of it is vibration."""
+    part (the Fourier series spans the same functions for any). A parked rotor (rpm 0) has no
+    periodic part: all of it is vibration; a record shorter than MIN_REVOLUTIONS: all None."""
     x = np.asarray(x, float)
     t = np.asarray(t, float)
-    if rpm <= 0 or x.size < 2 or (t[-1] - t[0]) * rpm / 60.0 < 1.0:
+    if rpm > 0 and (x.size < 2 or (t[-1] - t[0]) * rpm / 60.0 < MIN_REVOLUTIONS):
+        return {"periodic_std": None, "periodic_p2p": None, "vibration_std": None, "vibration_p2p": None}
+    if rpm <= 0:
         periodic = np.full_like(x, x.mean() if x.size else 0.0)
     else:
         periodic = azimuth_synchronous_mean(x, rpm * RPM_TO_RAD_S * t)

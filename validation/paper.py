@@ -49,8 +49,9 @@ def case_metrics(s: dict, none: dict, tmd: dict | None, atmd: dict | None) -> di
     red = lambda x, y: 100.0 * (1.0 - x / y)
     m = {"p2p_reduction_pct": red(s["p2p"], none["p2p"]), "peak_reduction_pct": red(s["peak"], none["peak"]),
          "std_reduction_pct": red(s["std"], none["std"]),
-         "out_of_plane_p2p_reduction_pct": red(s["out_p2p"], none["out_p2p"]), "peak_force_N": s["peak_force_N"],
-         "vibration_std_reduction_pct": red(s["vibration_std"], none["vibration_std"])}
+         "out_of_plane_p2p_reduction_pct": red(s["out_p2p"], none["out_p2p"]), "peak_force_N": s["peak_force_N"]}
+    if s["vibration_std"] is not None and none["vibration_std"] is not None:   # records of 10 turns and more
+        m["vibration_std_reduction_pct"] = red(s["vibration_std"], none["vibration_std"])
     if tmd is not None:
         m["p2p_vs_tmd_pct"] = red(s["p2p"], tmd["p2p"])
     if atmd is not None:

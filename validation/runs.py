@@ -196,7 +196,7 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
                                        design=o.design, reference=o.lqr_reference)
             rec["design_seed"] = None if o.bts else o.design_seed_used
             info["stroke_aware"] = rec
-        if fb.orbit is not None and case.aero != "one-way":
+        if fb.orbit is not None and case.aero != "one-way" and o.weights != "paper":
             # the orbit of the run's own aerodynamics (the design ran one-way): two-way damping
             # moves the flap's periodic response a long way
             from reduced_model.design import periodic_orbit

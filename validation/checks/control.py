@@ -41,13 +41,13 @@ def reduction_checks(metrics: dict) -> list[Check]:
         if label == "none":
             continue
         for stat in ("vibration_std", "vibration_p2p"):      # reported beside the checked total (no check)
-            if any(stat not in d.get("in_plane", {}) for d in (m["reduced"], m["multibody"], none["reduced"],
-                                                                none["multibody"])):
+            if any(d.get("in_plane", {}).get(stat) is None for d in (m["reduced"], m["multibody"], none["reduced"],
+                                                                      none["multibody"])):
                 continue
             m.setdefault("reduction_percent", {})[stat] = {
                 x: reduction_percent(m[x], none[x], stat) for x in ("reduced", "multibody")}
-            if all(stat in m.get(f"{x}_two_way", {}).get("in_plane", {}) and
-                   stat in none.get(f"{x}_two_way", {}).get("in_plane", {}) for x in ("reduced", "multibody")):
+            if all(m.get(f"{x}_two_way", {}).get("in_plane", {}).get(stat) is not None and
+                   none.get(f"{x}_two_way", {}).get("in_plane", {}).get(stat) is not None for x in ("reduced", "multibody")):
                 m.setdefault("reduction_percent_two_way", {})[stat] = {
                     x: reduction_percent(m[f"{x}_two_way"], none[f"{x}_two_way"], stat) for x in ("reduced", "multibody")}
         for stat in ("p2p", "std"):
