@@ -149,7 +149,9 @@ def _coordinate_names(descriptions, rotating) -> list[str]:
 def rotor_modes(A_mbc: np.ndarray, descriptions, rotating) -> list[dict]:
     """Every oscillating mode of A_mbc, slowest first: natural frequency [Hz], damped frequency,
     damping ratio, the multi-blade coordinate that dominates its displacement part and that
-    coordinate's share of it (by magnitude)."""
+    coordinate's share of it (by magnitude, across coordinates of different scale: the tower
+    fore-aft mode, 0.34 Hz, shows under the collective flap coordinate it drives; named_modes
+    leaves the tower out)."""
     keep = [k for k, d in enumerate(descriptions) if _DERIVATIVE not in d]
     names = _coordinate_names(descriptions, rotating)
     lam, vec = np.linalg.eig(A_mbc)

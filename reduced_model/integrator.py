@@ -6,9 +6,10 @@ a parked conservative run keeps its energy to round-off. The equations are solve
 of every step, implicitly, with Newton's method for the nonlinear parts (the cable forces and
 actuator saturation), so a stiff LQR gain (R = 1e-10) does not limit the step.
 
-The controller is data, not a Python callback: a constant full-state gain u = -G [q; q'] on
-the four actuators (Eq. 35), each saturated at its force limit, evaluated at the same instant
-as the equations (a continuous-time controller, as in the paper).
+The controller is data, not a Python callback: a full-state gain u = u0(t) - G [q; q'] on the
+four actuators (Eq. 35), each saturated at its force limit, at the same instant as the
+equations (a continuous-time controller, as in the paper); a periodic gain's departure from G
+is held over each step from the step's start state (a digital controller's sample and hold).
 
 Speed: the step matrix S = M + dt/2 C + dt^2/4 K (+ the feedback) changes in time only in the
 nacelle side-to-side row and column (the cos/sin Psi couplings) and on the diagonal through
@@ -153,10 +154,7 @@ def _jacobian(Mf, Cf, Kf, Jc, G, u_dof, sat, cq, cv, S):
 def _held_periodic_force(dG, idx, q, v, out):
     """out = dG[idx] [q; v]: the periodic part of the feedback from the step's start state."""
     for k in range(4):
-        s = 0.0
-        for j in range(_N):
-            s += dG[idx, k, j] * q[j] + dG[idx, k, _N + j] * v[j]
-        out[k] = s
+        out[k] = np.dot(dG[idx, k, :_N], q) + np.dot(dG[idx, k, _N:], v)
 
 
 @nb.njit(cache=True, fastmath=_FAST)
@@ -167,11 +165,10 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     p: parameter vector; pinned: (12,) bool, DOFs held at zero (absent dampers); F_ext:
     (n_steps+1, 12) external generalized forces [N] at the step times; q0, v0: (12,) initial
     state; G: (4, 24) gain on [q; q'] (zeros = no control); u_limit: (4,) [N]; u_dof: (4,) DOF
-    of each actuator (-1 = absent); max_abs: divergence bound on |q| [m]; u0: (n_steps+1, 4)
-    command offset at each step [N], u = sat(u0 - G x) (u0 = G x_ref regulates about a
-    reference state x_ref, constant or a periodic orbit). dG (n_tab, 4, 24), dG_idx (n_steps+1,):
-    a periodic gain's departure from G at each step (no rows: none), applied to the state at the
-    step's start (held over the step, as a digital controller; G itself stays implicit).
+    of each actuator (-1 = absent); max_abs: divergence bound on |q| [m]; u0 (n_steps+1, 4): the
+    command offset [N], u = sat(u0 - G x) (u0 = G x_ref: about a reference state or orbit);
+    dG (n_tab, 4, 24), dG_idx (n_steps+1,): a periodic gain's departure from G, held from the
+    step's start state (no rows: none).
     Two-way aerodynamics (turbine/aero_coupling.py): wind (n_steps+1, 3, n_s) the station winds
     [m/s] (no rows: one-way), tab (n_s, n_u, 4) the section derivatives on the wind grid tab_w0 +
     k tab_dw, wts (n_s, 9) the modal weights; the damping is implicit, its change from t = 0

@@ -59,9 +59,9 @@ def test_the_shipped_linearizations_cover_a_revolution_at_the_case_speed(aero):
 
 
 def test_without_aerodynamics_the_edge_mode_keeps_elastodyns_structural_damping():
-    """ElastoDyn's blade file gives the edge mode 0.477465 % of critical damping at its parked
-    frequency; rotating, the same damping coefficient on a centrifugally stiffened mode gives
-    zeta0 f0 / f (docs/openfast.md)."""
+    """ElastoDyn's blade file gives the edge mode 0.477465 % of critical damping; turning without
+    aerodynamics the linearized edge mode keeps it within 5 % (the rotation changes the mode's
+    frequency by about 1 %, so the ratio moves by about as much)."""
     from turbine import load_turbine
     lin = load_linearization("none")
     tb = load_turbine()
