@@ -6,17 +6,15 @@ a parked conservative run keeps its energy to round-off. The equations are solve
 of every step, implicitly, with Newton's method for the nonlinear parts (the cable forces and
 actuator saturation), so a stiff LQR gain (R = 1e-10) does not limit the step.
 
-The controller is data, not a Python callback: a full-state gain u = u0(t) - G [q; q'] on the
-four actuators (Eq. 35), each saturated at its force limit, at the same instant as the
-equations (a continuous-time controller, as in the paper); a periodic gain's departure from G
-is held over each step from the step's start state (a digital controller's sample and hold).
+The controller is data: u = u0(t) - G [q; q'] on the four actuators (Eq. 35), saturated at the
+force limits, at the same instant as the equations (continuous-time, as in the paper); a periodic
+gain's departure from G is held over each step from the step's start state (sample and hold).
 
 Speed: the step matrix S = M + dt/2 C + dt^2/4 K (+ the feedback) changes in time only in the
-nacelle side-to-side row and column (the cos/sin Psi couplings) and on the diagonal through
-gravity stiffness. S is split as S0 + (row, column) rank-2 update: S0^-1 is computed once and
-each step is solved by the Sherman-Morrison-Woodbury formula; the small diagonal gravity change
-and the cable's tangent change are left to the Newton iteration (modified Newton). When an
-actuator saturates, the step falls back to a dense LU of the exact Jacobian.
+nacelle side-to-side row and column (the cos/sin Psi couplings) and on the diagonal (gravity
+stiffness): S = S0 + a rank-2 update, S0^-1 once, each step by Sherman-Morrison-Woodbury; the
+gravity and cable-tangent changes are left to the (modified) Newton iteration. When an actuator
+saturates, the step falls back to a dense LU of the exact Jacobian.
 """
 from __future__ import annotations
 
@@ -33,8 +31,7 @@ __all__ = ["newmark", "one_way_arguments", "STATUS_OK", "STATUS_NONFINITE", "STA
 
 STATUS_OK, STATUS_NONFINITE, STATUS_DIVERGED, STATUS_NEWTON = 0, 1, 2, 3
 _GAMMA, _BETA = 0.5, 0.25
-_N = 12
-_QN = 6
+_N, _QN = 12, 6      # DOFs; the nacelle side-to-side DOF's index
 _FAST = {"contract", "reassoc", "arcp", "nsz"}  # no nnan/ninf: the NaN checks must work
 
 
@@ -235,8 +232,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     _system_aero(0.0, 0, p, pinned, Mf, Cf, Kf, ff, wind, tab, tab_w0, tab_dw, wts, d_aero, Ca)
     fc[:] = 0.0
     mx.cable_forces(q, p, fc, Jc, False)
-    periodic_gain = dG.shape[0] > 0
-    u_per = np.zeros(4)
+    periodic_gain, u_per = dG.shape[0] > 0, np.zeros(4)
     if periodic_gain:
         _held_periodic_force(dG, dG_idx[0], q, v, u_per)
     for k in range(4):
