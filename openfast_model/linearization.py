@@ -22,10 +22,12 @@ from pathlib import Path
 import numpy as np
 
 from turbine.errors import ModelInputError, SolverError
+from turbine.multiblade import mbc_state_matrix as _mbc
+from turbine.multiblade import state_transform
 from turbine.constants import RPM_TO_RAD_S
 
 __all__ = ["LIN_SETTLE_S", "N_AZIMUTH", "linearization_times", "run_linearization", "read_linearizations",
-           "mbc_state_matrix", "rotor_modes", "linearized_modes", "named_modes"]
+           "mbc_state_matrix", "state_transform_of", "rotor_modes", "linearized_modes", "named_modes"]
 
 LIN_SETTLE_S = 60.0
 """[s] simulated before the first linearization: the edge mode (2 % damped at 1.1 Hz) decays by
@@ -111,27 +113,15 @@ def _trios(descriptions, rotating) -> tuple[list, dict]:
     return displacement, velocity
 
 
+def state_transform_of(descriptions, rotating, psi: float, omega: float):
+    """(P, dP/dt) of OpenFAST's states in multi-blade coordinates (turbine/multiblade.py)."""
+    displacement, velocity = _trios(descriptions, rotating)
+    return state_transform(len(descriptions), displacement, velocity, psi, omega)
+
+
 def mbc_state_matrix(A: np.ndarray, psi: float, omega: float, descriptions, rotating) -> np.ndarray:
     """A in multi-blade coordinates at blade 1's azimuth psi [rad] and rotor speed omega [rad/s]."""
-    n = A.shape[0]
-    P, Pd = np.eye(n), np.zeros((n, n))
-    displacement, velocity = _trios(descriptions, rotating)
-
-    def rows(trio, i):
-        a = psi + 2.0 * math.pi * i / 3.0
-        c, s = math.cos(a), math.sin(a)
-        return np.array([1.0, c, s]), np.array([0.0, -omega * s, omega * c]), np.array([0.0, -omega**2 * c,
-                                                                                          -omega**2 * s])
-    for trio in displacement:
-        for i, r in enumerate(trio):
-            t, td, _ = rows(trio, i)
-            P[r, trio], Pd[r, trio] = t, td
-    for vtrio, dtrio in velocity.items():
-        for i, r in enumerate(vtrio):
-            t, td, tdd = rows(vtrio, i)
-            P[r, list(vtrio)], P[r, dtrio] = t, td        # q_i' = T z' + T' z
-            Pd[r, list(vtrio)], Pd[r, dtrio] = td, tdd
-    return np.linalg.solve(P, A @ P - Pd)
+    return _mbc(A, *state_transform_of(descriptions, rotating, psi, omega))
 
 
 def _coordinate_names(descriptions, rotating) -> list[str]:

@@ -6,15 +6,13 @@ and the multi-blade one almost identical for a three-bladed rotor; compare_desig
 for ours."""
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from turbine.case import Case
 from turbine.lqr import lqr_design
 from turbine.periodic_lqr import periodic_lqr
 
-from .mbc import _blade_groups, coleman_matrix
+from .mbc import actuator_transform, state_transform_of
 from .modal import monodromy
 from .model import system_for
 
@@ -25,23 +23,8 @@ def mbc_transform(s, t: float):
     """(P, P', Tu) at time t: states x = P z (blade trios in multi-blade coordinates, their
     velocities carrying T'), inputs u = Tu w (the three blade actuators as a trio, the nacelle's
     as it is)."""
-    T, Td = coleman_matrix(s, t)
-    n = s.n
-    P = np.zeros((2 * n, 2 * n))
-    P[:n, :n], P[n:, n:], P[n:, :n] = T, T, Td
-    Pd = np.zeros((2 * n, 2 * n))
-    Tdd = np.zeros((n, n))
-    for g in _blade_groups(s):
-        for i, row in enumerate(g):
-            a = s.omega * t + s.p[2] + 2 * math.pi * i / 3
-            Tdd[row, g[1]], Tdd[row, g[2]] = -s.omega**2 * math.cos(a), -s.omega**2 * math.sin(a)
-    Pd[:n, :n], Pd[n:, n:], Pd[n:, :n] = Td, Td, Tdd
-    psi0 = s.p[2]
-    Tu = np.eye(4)
-    for i in range(3):
-        a = s.omega * t + psi0 + 2 * math.pi * i / 3
-        Tu[i, :3] = (1.0, math.cos(a), math.sin(a))
-    return P, Pd, Tu
+    P, Pd = state_transform_of(s, t)
+    return P, Pd, actuator_transform(s, t)
 
 
 def mbc_lqr_gain(s, Q, R, n_avg: int = 72):

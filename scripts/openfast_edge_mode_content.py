@@ -21,31 +21,12 @@ import numpy as np
 
 def _output_transform(descriptions, psi: float) -> np.ndarray:
     """T_y with y = T_y w: the IPDefl and OoPDefl trios in multi-blade coordinates."""
-    T = np.eye(len(descriptions))
+    from turbine.multiblade import trio_transform
+    trios = []
     for base in ("IPDefl", "OoPDefl"):
         rows = {int(m.group(1)): k for k, d in enumerate(descriptions) if (m := re.search(base + r"(\d)\b", d))}
-        trio = [rows[i] for i in (1, 2, 3)]
-        for i, r in enumerate(trio):
-            a = psi + 2.0 * math.pi * i / 3.0
-            T[r, trio] = (1.0, math.cos(a), math.sin(a))
-    return T
-
-
-def _state_transform(descriptions, rotating, psi: float, omega: float) -> np.ndarray:
-    """P with x = P z, as openfast_model/linearization.py builds it."""
-    from openfast_model.linearization import _trios
-    P = np.eye(len(descriptions))
-    displacement, velocity = _trios(descriptions, rotating)
-    for trio in displacement:
-        for i, r in enumerate(trio):
-            a = psi + 2.0 * math.pi * i / 3.0
-            P[r, trio] = (1.0, math.cos(a), math.sin(a))
-    for vtrio, dtrio in velocity.items():
-        for i, r in enumerate(vtrio):
-            a = psi + 2.0 * math.pi * i / 3.0
-            P[r, list(vtrio)] = (1.0, math.cos(a), math.sin(a))
-            P[r, dtrio] = (0.0, -omega * math.sin(a), omega * math.cos(a))
-    return P
+        trios.append([rows[i] for i in (1, 2, 3)])
+    return trio_transform(len(descriptions), trios, psi)
 
 
 def edge_mode_content(folder: Path, root: str = "ccatmd") -> tuple[float, float, complex]:
@@ -53,7 +34,7 @@ def edge_mode_content(folder: Path, root: str = "ccatmd") -> tuple[float, float,
     nearest 1.11 Hz, from the .lin files in folder."""
     from openfast_io.FAST_linearization_reader import FASTLinearizationFile
 
-    from openfast_model.linearization import mbc_state_matrix
+    from openfast_model.linearization import mbc_state_matrix, state_transform_of
     paths = sorted(folder.glob(f"{root}.*.lin"), key=lambda p: int(p.suffixes[-2][1:]))
     As, Cs = [], []
     for p in paths:
@@ -62,7 +43,7 @@ def edge_mode_content(folder: Path, root: str = "ccatmd") -> tuple[float, float,
         yd = list(f["y_info"]["Description"])
         psi, om = float(f["Azimuth"]), float(f["RotSpeed"])
         As.append(mbc_state_matrix(np.asarray(f["A"], float), psi, om, d, rot))
-        Cs.append(np.linalg.solve(_output_transform(yd, psi), np.asarray(f["C"], float) @ _state_transform(d, rot, psi, om)))
+        Cs.append(np.linalg.solve(_output_transform(yd, psi), np.asarray(f["C"], float) @ state_transform_of(d, rot, psi, om)[0]))
     lam, vec = np.linalg.eig(np.mean(As, axis=0))
     j = min((j for j in range(lam.size) if lam[j].imag > 0), key=lambda j: abs(lam[j].imag / (2 * math.pi) - 1.11))
     w = np.mean(Cs, axis=0) @ vec[:, j]

@@ -117,3 +117,26 @@ def test_openfast_series_go_into_the_recording_beside_ours(tmp_path, make_result
     np.testing.assert_array_equal(col[::2], of.dof("q1_in").astype(np.float32))
     assert np.all(np.isnan(col[1::2]))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["validate.parquet", "validate.rrd", "validate_openfast.parquet"]
+
+
+def test_the_passive_orbit_the_lqr_follows_is_openfasts_steady_response(nrel, tmp_path):
+    """The periodic orbit an LQR can regulate about (reduced_model/design.py, found by shooting
+    on the reduced model) against an outside code: OpenFAST's steady TMD case (12 m/s, pitch 0,
+    shear 0.2) gives the blade-1 in-plane tip and damper stroke's 1P amplitude and phase that the
+    orbit must have, within the against-OpenFAST tolerances (a time or azimuth misalignment of
+    the orbit moves the phase)."""
+    from reduced_model.design import periodic_orbit
+    from reduced_model.dofs import ALL_DOFS
+    from validation.checks.tolerances import TOLERANCES
+    from validation.openfast_cases import openfast_case, reference_options, reference_turbine
+    case, _, _, _ = openfast_case(reference_turbine("steady_tmd", nrel), reference_options("steady_tmd"), tmp_path, 30.0)
+    orbit = periodic_orbit(case)
+    period = 60.0 / case.rpm
+    t_orbit = np.arange(orbit.shape[0]) * period / orbit.shape[0]
+    of = _window(load_reference("steady_tmd"), SETTLE_S["steady_tmd"])
+    omega = case.rpm * 2 * math.pi / 60
+    for name, tol_amp in (("q1_in", "openfast_1p"), ("d1", "openfast_stroke_1p")):
+        _, a_of, ph_of = harmonic_1p(of.dof(name), omega * of.t + case.azimuth0_rad)
+        _, a_orb, ph_orb = harmonic_1p(orbit[:, ALL_DOFS.index(name)], omega * t_orbit + case.azimuth0_rad)
+        assert a_orb == pytest.approx(a_of, rel=TOLERANCES[tol_amp][0]), name
+        assert abs((ph_orb - ph_of + 180.0) % 360.0 - 180.0) < TOLERANCES["openfast_1p_phase_deg"][0], name

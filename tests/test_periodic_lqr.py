@@ -116,9 +116,9 @@ def test_a_constant_gain_table_runs_as_the_constant_gain(nrel):
 
 
 def test_periodic_and_multiblade_lqr_reduce_the_vibration_alike(nrel):
-    """The issue's criterion: the periodic LQR and the multi-blade LQR, run in the reduced model
-    on the same turbulent case about the same periodic orbit, reduce the in-plane vibration
-    within 2 points of each other (Q = I, R = 1e-6 I; 120 s, TI 10 %, two-way)."""
+    """The periodic LQR and the multi-blade LQR (Stol et al. 2009 found them almost identical),
+    run in the reduced model on the same turbulent case about the same periodic orbit, reduce
+    the in-plane vibration within 2 points of each other (Q = I, R = 1e-6 I; 120 s, TI 10 %)."""
     from dataclasses import replace
 
     from reduced_model import simulate

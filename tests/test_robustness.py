@@ -105,6 +105,8 @@ BAD_CLI = [
     (["validate", "--quick", "--multibody-blade", "ffrf", "--out", "v"], "--multibody-blade"),
     (["paper", "--seeds", "1", "--multibody-blade", "ffrf", "--out", "p"], "--multibody-blade"),
     (["simulate", "--model", "multibody", "--multibody-blade", "ffrf", "--aero", "two-way", "--duration", "10"], "two-way"),
+    (["simulate", "--device", "atmd", "--lqr-reference", "orbit"], "--lqr-reference"),
+    (["simulate", "--device", "atmd", "--lqr-reference", "periodic", "--rpm", "0", "--duration", "10"], "--rpm"),
 ]
 
 

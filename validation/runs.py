@@ -73,7 +73,9 @@ class RunOptions:
         check_range("--tension", self.tension_n, 0.0, 1e7, "N")
         check_range("--shear", self.shear_exponent, 0.0, 1.0)
         if self.lqr_reference not in ("mean_static", "periodic"):
-            raise ModelInputError(f"--lqr-reference = {self.lqr_reference!r} is not one of mean_static, periodic")
+            raise ModelInputError(f"--lqr-reference = {self.lqr_reference!r} is not one of mean-static, periodic")
+        if self.lqr_reference == "periodic" and not self.rpm > 0:
+            raise ModelInputError(f"--lqr-reference periodic needs a turning rotor: --rpm must be > 0 (got {self.rpm:g})")
         if self.aero not in AERO_MODES:
             raise ModelInputError(f"--aero = {self.aero!r} is not one of {', '.join(AERO_MODES)}")
         if self.design_seed is not None:
