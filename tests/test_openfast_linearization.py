@@ -8,6 +8,7 @@ import pytest
 
 from openfast_model.linearization import mbc_state_matrix, named_modes, rotor_modes
 from openfast_model.reference import LINEARIZATION_AERO, load_linearization
+from turbine.constants import PAPER_ROTOR_SPEED_RPM, RPM_TO_RAD_S
 
 
 def _ed_descriptions():
@@ -24,7 +25,7 @@ def test_three_identical_blades_split_into_collective_and_two_whirls_omega_apart
     """Uncoupled identical blades (rotating frame) q'' + 2 zeta w q' + w^2 q = 0 and a tower: in
     multi-blade coordinates the system is time invariant; its eigenvalues are the blade's
     lambda (collective) and lambda -/+ i Omega (backward and forward whirl), the tower's own."""
-    w, zeta, Om = 2 * math.pi * 1.1, 0.02, 12.1 * 2 * math.pi / 60
+    w, zeta, Om = 2 * math.pi * 1.1, 0.02, PAPER_ROTOR_SPEED_RPM * RPM_TO_RAD_S
     wt, zt = 2 * math.pi * 0.31, 0.01
     k = np.diag([wt**2, w**2, w**2, w**2])
     c = np.diag([2 * zt * wt, 2 * zeta * w, 2 * zeta * w, 2 * zeta * w])
@@ -55,7 +56,7 @@ def test_the_shipped_linearizations_cover_a_revolution_at_the_case_speed(aero):
     assert lin["spread"] < 0.05          # gravity and shear leave A_mbc nearly constant over the turn
     n = lin["named"]
     assert n["edge_forward"]["damped_frequency_hz"] - n["edge_backward"]["damped_frequency_hz"] == pytest.approx(
-        2 * 12.1 / 60, rel=0.05)         # the whirls lie 2 Omega apart in the fixed frame
+        2 * PAPER_ROTOR_SPEED_RPM / 60.0, rel=0.05)         # the whirls lie 2 Omega apart in the fixed frame
 
 
 def test_without_aerodynamics_the_edge_mode_keeps_elastodyns_structural_damping():

@@ -7,6 +7,7 @@ import pytest
 
 from openfast_model.outputs import azimuth_matches
 from openfast_model.reference import REFERENCE_CASES, SETTLE_S, available_references, load_reference
+from turbine.constants import PAPER_ROTOR_SPEED_RPM, RPM_TO_RAD_S
 from validation.checks.openfast import harmonic_1p, openfast_checks
 from validation.checks.openfast_runs import _window
 
@@ -33,7 +34,7 @@ def test_the_signs_the_load_directions_and_gravity_fix(name):
     for i in (1, 2, 3):
         assert np.mean(w.dof(f"q{i}_out")) > 1.0 and np.mean(w.dof(f"q{i}_in")) > 0.1
     assert np.mean(w.dof("qn_out")) > 0.0
-    psi = 12.1 * 2 * math.pi / 60 * w.t
+    psi = PAPER_ROTOR_SPEED_RPM * RPM_TO_RAD_S * w.t
     _, amp, phase = harmonic_1p(w.dof("q1_in"), psi)
     assert 0.0 < phase < 180.0 and amp > 0.1
     # the three blades carry the same periodic motion a third of a revolution apart
@@ -134,7 +135,7 @@ def test_the_passive_orbit_the_lqr_follows_is_openfasts_steady_response(nrel, tm
     period = 60.0 / case.rpm
     t_orbit = np.arange(orbit.shape[0]) * period / orbit.shape[0]
     of = _window(load_reference("steady_tmd"), SETTLE_S["steady_tmd"])
-    omega = case.rpm * 2 * math.pi / 60
+    omega = case.rpm * RPM_TO_RAD_S
     for name, tol_amp in (("q1_in", "openfast_1p"), ("d1", "openfast_stroke_1p")):
         _, a_of, ph_of = harmonic_1p(of.dof(name), omega * of.t + case.azimuth0_rad)
         _, a_orb, ph_orb = harmonic_1p(orbit[:, ALL_DOFS.index(name)], omega * t_orbit + case.azimuth0_rad)

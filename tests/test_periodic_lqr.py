@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
+from turbine.constants import PAPER_ROTOR_SPEED_RPM, RPM_TO_RAD_S
 from turbine.periodic_lqr import discretize_step, periodic_lqr
 
 
@@ -57,7 +58,7 @@ def _scalar_periodic_solution(a, b, q, r, T):
 
 
 def test_a_scalar_periodic_riccati_equation_matches_its_hamiltonian_solution():
-    T = 2 * math.pi / (12.1 * 2 * math.pi / 60)             # one revolution at 12.1 rpm
+    T = 2 * math.pi / (PAPER_ROTOR_SPEED_RPM * RPM_TO_RAD_S)             # one revolution at 12.1 rpm
     om = 2 * math.pi / T
     a = lambda t: 0.3 + 0.8 * math.cos(om * t)               # unstable on average, sign-changing
     b, q, r = 1.5, 2.0, 0.5
@@ -110,7 +111,7 @@ def test_a_constant_gain_table_runs_as_the_constant_gain(nrel):
     fb = case.controller
     table = np.repeat(np.asarray(fb.gain)[None], 50, axis=0)
     a = simulate(case)
-    b = simulate(replace(case, controller=replace(fb, gain_table=table, gain_period_s=60 / 12.1)))
+    b = simulate(replace(case, controller=replace(fb, gain_table=table, gain_period_s=60.0 / PAPER_ROTOR_SPEED_RPM)))
     np.testing.assert_array_equal(a.q, b.q)
     np.testing.assert_array_equal(a.u, b.u)
 
@@ -161,7 +162,7 @@ def test_about_the_orbit_a_periodic_gain_spends_no_force_in_steady_wind(nrel):
     def force_1p(fb):
         r = simulate(replace(case, controller=fb))
         k = r.t >= 30.0
-        return harmonic_1p(r.u[0][k], 12.1 * 2 * math.pi / 60 * r.t[k])[1]
+        return harmonic_1p(r.u[0][k], PAPER_ROTOR_SPEED_RPM * RPM_TO_RAD_S * r.t[k])[1]
     static = force_1p(design_lqr(case, "averaged", beta=1e-6)[0])
     for kind in ("mbc", "periodic"):
         assert force_1p(periodic_feedback(case, kind, beta=1e-6, orbit=orbit)) < 1e-3 * static, kind

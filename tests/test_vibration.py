@@ -4,6 +4,7 @@ import math
 import numpy as np
 import pytest
 
+from turbine.constants import PAPER_ROTOR_SPEED_RPM, RPM_TO_RAD_S
 from turbine.vibration import vibration_stats
 
 
@@ -12,7 +13,7 @@ def test_the_split_recovers_a_periodic_part_and_a_vibration_of_known_size():
     random phase and slowly varying amplitude (std 0.05): 600 s at 12.1 rpm."""
     rpm = 12.1
     t = np.arange(0, 600.0, 0.01)
-    psi = rpm * 2 * math.pi / 60 * t + 0.7                    # the azimuth's origin plays no part
+    psi = rpm * RPM_TO_RAD_S * t + 0.7                    # the azimuth's origin plays no part
     rng = np.random.default_rng(4)
     env = 1.0 + 0.3 * np.sin(2 * math.pi * 0.013 * t + rng.uniform(0, 6))
     ring = env * np.sin(2 * math.pi * 1.1 * t + rng.uniform(0, 6))
@@ -40,7 +41,7 @@ def test_the_lqr_about_the_periodic_orbit_spends_no_force_in_steady_wind(nrel):
         case, _, _ = build_case(nrel, o)
         r = simulate(case)
         k = r.t >= 40.0
-        amp[ref] = harmonic_1p(r.u[0][k], 12.1 * 2 * math.pi / 60 * r.t[k])[1]
+        amp[ref] = harmonic_1p(r.u[0][k], PAPER_ROTOR_SPEED_RPM * RPM_TO_RAD_S * r.t[k])[1]
     assert amp["mean_static"] > 5e3
     assert amp["periodic"] < 0.01 * amp["mean_static"]
 
