@@ -19,12 +19,22 @@ import sympy as sp
 from . import matrices as mx
 from .dofs import ALL_DOFS
 
-__all__ = ["derive", "numeric_system"]
+__all__ = ["derive", "numeric_system", "numeric_cable_forces"]
+
+
+def _blade_symbols():
+    return [sp.symbols(f"mbd{i} kbd{i} cbd{i} phi0{i} phio0{i} r0{i} T{i} l{i} Ii2{i} Io2{i} slope0{i}", real=True)
+            for i in range(3)]
+
+
+def _coordinates():
+    return sp.symbols("x0:12", real=True)
 
 
 @lru_cache(maxsize=1)
 def derive():
-    """(params, coords, M, C, K, f0, Q_cable_paper, Q_cable_consistent) as sympy objects."""
+    """(params, coords, M, C, K, f0 and the cable forces Q_paper, Q_consistent,
+    Q_consistent_compressed, Q_consistent_compressed_tilt) as sympy objects."""
     t = sp.Symbol("t", real=True)
     om, g, psi0 = sp.symbols("Omega g psi0", real=True)
     m0, S1, m1i, m2i, m1o, m2o = sp.symbols("m0 S1 m1_in m2_in m1_out m2_out", real=True)
@@ -32,8 +42,7 @@ def derive():
         "ke_in ke_out kc kghat_in kghat_out kgrhat_in kgrhat_out s_in s_out", real=True)
     Mn, kns, knf, cns, cnf, mnd, knd, cnd, dg = sp.symbols(
         "Mn kn_ss kn_fa cn_ss cn_fa mnd knd cnd dgrav", real=True)
-    blade_syms = [sp.symbols(f"mbd{i} kbd{i} cbd{i} phi0{i} phio0{i} r0{i} T{i} l{i}", real=True)
-                  for i in range(3)]
+    blade_syms = _blade_symbols()
     params = dict(Omega=om, g=g, psi0=psi0, m0=m0, S1=S1, m1i=m1i, m2i=m2i, m1o=m1o, m2o=m2o,
                   kei=kei, keo=keo, kc=kc, kgi=kgi, kgo=kgo, kgri=kgri, kgro=kgro, sbi=sbi, sbo=sbo,
                   Mn=Mn, kns=kns, knf=knf, cns=cns, cnf=cnf, mnd=mnd, knd=knd, cnd=cnd, dg=dg,
@@ -68,7 +77,7 @@ def derive():
     V = 0
     R = 0
     for i in range(3):
-        mbd, kbd, cbd, phi0, phio0, r0, _, _ = blade_syms[i]
+        mbd, kbd, cbd, phi0, phio0, r0 = blade_syms[i][:6]
         psi = om * t + psi0 + 2 * sp.pi * i / 3
         ei = sp.Matrix([0, sp.sin(psi), sp.cos(psi)])
         ej = sp.Matrix([0, sp.cos(psi), -sp.sin(psi)])
@@ -97,7 +106,7 @@ def derive():
     R += sp.Rational(1, 2) * (cns * qnd**2 + cnf * qnod**2 + cnd * dnd**2)
 
     Lg = T - V
-    xs = sp.symbols("x0:12", real=True)
+    xs = _coordinates()
     vs = sp.symbols("v0:12", real=True)
     acc = sp.symbols("a0:12", real=True)
     subs_d = {}
@@ -120,25 +129,41 @@ def derive():
     resid = sp.simplify(E - Msym * sp.Matrix(acc) - Csym * sp.Matrix(vs) - Ksym * sp.Matrix(xs) + f0)
     if resid != sp.zeros(12, 1):
         raise AssertionError("equations of motion are not linear in the coordinates")
-    # cables: the paper's generalized forces (Eq. 32-34) and the consistent geometric potential
-    Qp = sp.zeros(12, 1)
-    Qc = sp.zeros(12, 1)
-    for i in range(3):
-        _, _, _, phi0, _, _, Tc, lc = blade_syms[i]
-        iq, idd = 2 * i, 2 * i + 1
-        th = xs[idd] / lc
-        Qp[iq] += Tc * sp.sin(th)
-        Qp[idd] += -Tc * sp.sin(th)
-        Dl = xs[idd] - (1 - phi0) * xs[iq]
-        Vc = Tc * sp.sqrt(lc**2 + Dl**2)
-        for k in (iq, idd):
-            Qc[k] += -sp.diff(Vc, xs[k])
     leftover = (Msym.free_symbols | Csym.free_symbols | Ksym.free_symbols | f0.free_symbols) & {
         s for key, s in integrals.items() if key not in
         [(0, 0, 0), (1, 0, 0), (2, 0, 0), (0, 1, 0), (0, 2, 0), (0, 0, 1)]}
     if leftover:
         raise AssertionError(f"unexpected blade integrals in the equations: {leftover}")
-    return dict(t=t, params=params, x=xs, M=Msym, C=Csym, K=Ksym, f0=f0, Q_paper=Qp, Q_consistent=Qc)
+    return dict(t=t, params=params, x=xs, M=Msym, C=Csym, K=Ksym, f0=f0, **_cable_forces(xs, blade_syms))
+
+
+def _cable_forces(xs, blade_syms) -> dict:
+    """The cables' generalized forces (12,) at displacement xs, for each cable model: the paper's
+    (Eq. 32-34) and the potentials T * length of a straight cable of constant tension T."""
+    Qp, Qc, Qcc, Qct = (sp.zeros(12, 1) for _ in range(4))
+    for i in range(3):
+        _, _, _, phi0, phio0, _, Tc, lc, ii2, io2, sl0 = blade_syms[i]
+        q, d, qo = xs[2 * i], xs[2 * i + 1], xs[8 + i]
+        th = d / lc
+        Qp[2 * i] += Tc * sp.sin(th)
+        Qp[2 * i + 1] += -Tc * sp.sin(th)
+        # consistent: damper (x0, phi0 q + d), tip (x0 + l, q), in-plane offset only
+        Vc = Tc * sp.sqrt(lc**2 + (q - phi0 * q - d) ** 2)
+        # compressed: blade frame (axial, in-plane, out-of-plane) from x0 on the undeformed axis; the
+        # outer blade shortens by u = 1/2 int_{x0}^{L} (w_in'^2 + w_out'^2), the damper rides the
+        # blade at x0 out of plane; tilt: its guide turns with the slope phi_in'(x0) q, so the
+        # damper sits -d phi_in'(x0) along the axis. Length: the lateral part exact, the axial linear.
+        u = (ii2 * q**2 + io2 * qo**2) / 2
+        tip = sp.Matrix([lc - u, q, qo])
+        for tilt, Q in ((0, Qcc), (1, Qct)):
+            damper = sp.Matrix([-tilt * d * sl0 * q, phi0 * q + d, phio0 * qo])
+            dl = tip - damper
+            V = Tc * (sp.sqrt(lc**2 + dl[1] ** 2 + dl[2] ** 2) + dl[0] - lc)
+            for k in range(12):
+                Q[k] += -sp.diff(V, xs[k])
+        for k in range(12):
+            Qc[k] += -sp.diff(Vc, xs[k])
+    return dict(Q_paper=Qp, Q_consistent=Qc, Q_consistent_compressed=Qcc, Q_consistent_compressed_tilt=Qct)
 
 
 def _symbol_values(p: np.ndarray, d) -> dict:
@@ -163,8 +188,8 @@ def _lambdified():
     s = d["params"]
     args = [d["t"], *d["x"], *[v for k, v in s.items() if k != "blades"],
             *[x for syms in s["blades"] for x in syms]]
-    fns = {k: sp.lambdify(args, d[k], modules="numpy") for k in ("M", "C", "K", "f0", "Q_paper",
-                                                                    "Q_consistent")}
+    fns = {k: sp.lambdify(args, d[k], modules="numpy") for k in (
+        "M", "C", "K", "f0", "Q_paper", "Q_consistent", "Q_consistent_compressed", "Q_consistent_compressed_tilt")}
     return d, args, fns
 
 
@@ -178,3 +203,20 @@ def numeric_system(t: float, p: np.ndarray, x: np.ndarray | None = None) -> dict
     argv += [vals[v] for k, v in s.items() if k != "blades"]
     argv += [vals[xx] for syms in s["blades"] for xx in syms]
     return {k: np.array(f(*argv), dtype=float) for k, f in fns.items()}
+
+
+_CABLE_KEYS = ("Q_paper", "Q_consistent", "Q_consistent_compressed", "Q_consistent_compressed_tilt")
+
+
+@lru_cache(maxsize=1)
+def _lambdified_cables():
+    xs, syms = _coordinates(), _blade_symbols()
+    q = _cable_forces(xs, syms)
+    args = [*xs, *[x for s in syms for x in s]]
+    return {k: sp.lambdify(args, q[k], modules="numpy") for k in _CABLE_KEYS}
+
+
+def numeric_cable_forces(p: np.ndarray, x: np.ndarray) -> dict:
+    """The cables' generalized forces of the derivation alone (without deriving the rest): fast."""
+    argv = [*x, *[p[mx.P_BLADE0 + mx.P_BLADE_STRIDE * i + k] for i in range(3) for k in range(mx.P_BLADE_STRIDE)]]
+    return {k: np.array(f(*argv), dtype=float).ravel() for k, f in _lambdified_cables().items()}

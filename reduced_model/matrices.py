@@ -17,8 +17,8 @@ import math
 import numba as nb
 import numpy as np
 
-__all__ = ["N_PARAM", "assemble", "fill", "forcing", "cable_forces", "CABLE_NONE", "CABLE_PAPER",
-           "CABLE_CONSISTENT"]
+__all__ = ["N_PARAM", "assemble", "fill", "forcing", "cable_forces", "cable_energy", "CABLE_NONE",
+           "CABLE_PAPER", "CABLE_CONSISTENT", "CABLE_CONSISTENT_COMPRESSED", "CABLE_CONSISTENT_COMPRESSED_TILT"]
 
 # --- parameter vector layout ----------------------------------------------------------------
 P_OMEGA, P_G, P_PSI0 = 0, 1, 2
@@ -26,11 +26,14 @@ P_M0, P_S1, P_M1I, P_M2I, P_M1O, P_M2O = 3, 4, 5, 6, 7, 8
 P_KEI, P_KEO, P_KC, P_KGI, P_KGO, P_KGRI, P_KGRO, P_SBI, P_SBO = 9, 10, 11, 12, 13, 14, 15, 16, 17
 P_MN, P_KNS, P_KNF, P_CNS, P_CNF, P_MND, P_KND, P_CND = 18, 19, 20, 21, 22, 23, 24, 25
 P_CABLE, P_DGRAV = 26, 27
-P_BLADE0, P_BLADE_STRIDE = 28, 8
+P_BLADE0, P_BLADE_STRIDE = 28, 11
 B_MBD, B_KBD, B_CBD, B_PHI0, B_PHIO0, B_R0, B_T, B_L = 0, 1, 2, 3, 4, 5, 6, 7
+# the outer blade x0..L under the cable: int phi_in'^2, int phi_out'^2 [1/m], phi_in'(x0) [1/m]
+B_II2, B_IO2, B_SLOPE0 = 8, 9, 10
 N_PARAM = P_BLADE0 + 3 * P_BLADE_STRIDE
 
 CABLE_NONE, CABLE_PAPER, CABLE_CONSISTENT = 0, 1, 2
+CABLE_CONSISTENT_COMPRESSED, CABLE_CONSISTENT_COMPRESSED_TILT = 3, 4
 
 _QI = (0, 2, 4)
 _DI = (1, 3, 5)
@@ -141,6 +144,7 @@ def cable_forces(q, p, f, J, add_jacobian):
     consistent (docs/model.md §5): a straight cable under constant tension T between the damper
     (x0, phi0 q + d) and the tip (L, q): V = T sqrt(l^2 + D^2), D = d - (1 - phi0) q, so
     Q_d = -T D / sqrt(l^2 + D^2), Q_q = +T (1 - phi0) D / sqrt(l^2 + D^2).
+    consistent_compressed[_tilt]: the forces of :func:`cable_energy` (-dV/dq).
     """
     model = int(p[P_CABLE])
     if model == CABLE_NONE:
@@ -160,7 +164,7 @@ def cable_forces(q, p, f, J, add_jacobian):
                 ds = T * math.cos(th) / l
                 J[qi, di] += ds
                 J[di, di] -= ds
-        else:
+        elif model == CABLE_CONSISTENT:
             a = 1.0 - p[b + B_PHI0]
             Dl = q[di] - a * q[qi]
             r = math.sqrt(l * l + Dl * Dl)
@@ -173,17 +177,65 @@ def cable_forces(q, p, f, J, add_jacobian):
                 J[qi, di] += a * ds
                 J[di, qi] += a * ds
                 J[di, di] -= ds
+        else:
+            _compressed_forces(q, p, b, qi, di, _QO[i], model == CABLE_CONSISTENT_COMPRESSED_TILT,
+                               f, J, add_jacobian)
+
+
+@nb.njit(cache=True)
+def _compressed_forces(q, p, b, qi, di, qo, tilt, f, J, add_jacobian):
+    """-grad and -Hessian of one blade's term of :func:`cable_energy` (compressed models)."""
+    T, l = p[b + B_T], p[b + B_L]
+    a, ao = 1.0 - p[b + B_PHI0], 1.0 - p[b + B_PHIO0]
+    Dl = q[di] - a * q[qi]
+    Do = -ao * q[qo]
+    r = math.sqrt(l * l + Dl * Dl + Do * Do)
+    s, so = T * Dl / r, T * Do / r          # dV/dD, dV/dDo
+    kc = T * p[b + B_SLOPE0] if tilt else 0.0
+    f[qi] += a * s + T * p[b + B_II2] * q[qi] - kc * q[di]
+    f[di] += -s - kc * q[qi]
+    f[qo] += ao * so + T * p[b + B_IO2] * q[qo]
+    if add_jacobian:
+        r3 = r * r * r
+        hdd = T * (l * l + Do * Do) / r3     # d2V/dD2, d2V/dD dDo, d2V/dDo2
+        hdo = -T * Dl * Do / r3
+        hoo = T * (l * l + Dl * Dl) / r3
+        J[qi, qi] += -a * a * hdd + T * p[b + B_II2]
+        J[qi, di] += a * hdd - kc
+        J[di, qi] += a * hdd - kc
+        J[di, di] -= hdd
+        J[qi, qo] += -a * ao * hdo
+        J[qo, qi] += -a * ao * hdo
+        J[di, qo] += ao * hdo
+        J[qo, di] += ao * hdo
+        J[qo, qo] += -ao * ao * hoo + T * p[b + B_IO2]
 
 
 @nb.njit(cache=True)
 def cable_energy(q, p):
-    """Potential of the consistent cables, sum T (sqrt(l^2 + D^2) - l) [J]; 0 for other models."""
-    if int(p[P_CABLE]) != CABLE_CONSISTENT:
+    """Potential of the reciprocal cables [J]; 0 for the others (paper, none).
+
+    consistent: sum T (sqrt(l^2 + D^2) - l).
+    consistent_compressed (docs/model.md §5): the cable also spans the out-of-plane offset
+    Do = -(1 - phio0) q_out, and its tension compresses the outer blade x0..L:
+    T (sqrt(l^2 + D^2 + Do^2) - l) - T/2 (q^2 int phi_in'^2 + q_out^2 int phi_out'^2).
+    consistent_compressed_tilt: + T phi_in'(x0) q d, the damper's guide turning with the blade.
+    """
+    model = int(p[P_CABLE])
+    if model == CABLE_NONE or model == CABLE_PAPER:
         return 0.0
     e = 0.0
     for i in range(3):
         b = P_BLADE0 + P_BLADE_STRIDE * i
         T, l = p[b + B_T], p[b + B_L]
         Dl = q[_DI[i]] - (1.0 - p[b + B_PHI0]) * q[_QI[i]]
-        e += T * (math.sqrt(l * l + Dl * Dl) - l)
+        if model == CABLE_CONSISTENT:
+            e += T * (math.sqrt(l * l + Dl * Dl) - l)
+            continue
+        Do = -(1.0 - p[b + B_PHIO0]) * q[_QO[i]]
+        qq, qo = q[_QI[i]], q[_QO[i]]
+        e += T * (math.sqrt(l * l + Dl * Dl + Do * Do) - l)
+        e -= 0.5 * T * (p[b + B_II2] * qq * qq + p[b + B_IO2] * qo * qo)
+        if model == CABLE_CONSISTENT_COMPRESSED_TILT:
+            e += T * p[b + B_SLOPE0] * qq * q[_DI[i]]
     return e

@@ -11,16 +11,22 @@ from turbine.errors import ModelInputError, check_range
 
 from . import matrices as mx
 
-__all__ = ["ModelOptions", "CABLE_MODELS", "build_parameters"]
+__all__ = ["ModelOptions", "CABLE_MODELS", "build_parameters", "outer_slope_integral"]
 
-CABLE_MODELS = ("paper", "consistent")
+CABLE_MODELS = ("paper", "consistent", "consistent_compressed", "consistent_compressed_tilt")
+_CABLE_CODES = {"paper": mx.CABLE_PAPER, "consistent": mx.CABLE_CONSISTENT,
+                "consistent_compressed": mx.CABLE_CONSISTENT_COMPRESSED,
+                "consistent_compressed_tilt": mx.CABLE_CONSISTENT_COMPRESSED_TILT}
 
 
 @dataclass(frozen=True)
 class ModelOptions:
     """Choices where the paper and the physics part ways (docs/model.md §4-5).
 
-    cable: 'paper' (Eq. 32-34, tip term only) or 'consistent' (geometric spring, both ends).
+    cable: 'paper' (Eq. 32-34, tip term only), 'consistent' (geometric spring, both ends),
+    'consistent_compressed' (and the cable's out-of-plane offset and its compression of the outer
+    blade in both directions) or 'consistent_compressed_tilt' (and the damper's guide turning with
+    the blade's slope at x0).
     damper_gravity: gravity on the damper masses (the paper omits it; the multibody model has it).
     gravity: gravity loads and gravity stiffness at all.
     azimuth0_rad: blade 1 azimuth at t = 0 (0 = pointing up).
@@ -33,6 +39,17 @@ class ModelOptions:
     def __post_init__(self):
         if self.cable not in CABLE_MODELS:
             raise ModelInputError(f"cable = {self.cable!r} is not one of {', '.join(CABLE_MODELS)}")
+
+
+def outer_slope_integral(shape, x0: float, length_m: float) -> float:
+    """int_{x0}^{L} phi'(x)^2 dx [1/m]: 8-point Gauss on each piece between the shape's nodes (exact
+    for a polynomial phi up to degree 8 and for the piecewise cubic finite-element shapes)."""
+    nodes = np.asarray(getattr(shape, "nodes_m", ()), dtype=float)
+    edges = np.unique(np.concatenate([[x0, length_m], nodes[(nodes > x0) & (nodes < length_m)]]))
+    xg, wg = np.polynomial.legendre.leggauss(8)
+    a, b = edges[:-1, None], edges[1:, None]
+    x = 0.5 * (a + b) + 0.5 * (b - a) * xg
+    return float(np.sum(0.5 * (b - a) * wg * np.asarray(shape.slope(x)) ** 2))
 
 
 def build_parameters(turbine, devices: DeviceSet, rpm: float,
@@ -70,6 +87,9 @@ def build_parameters(turbine, devices: DeviceSet, rpm: float,
             p[o + mx.B_R0] = b.hub_radius_m + bd.location_m
             p[o + mx.B_T] = bd.cable_tension_n
             p[o + mx.B_L] = b.length_m - bd.location_m
+            p[o + mx.B_II2] = outer_slope_integral(b.phi_in, bd.location_m, b.length_m)
+            p[o + mx.B_IO2] = outer_slope_integral(b.phi_out, bd.location_m, b.length_m)
+            p[o + mx.B_SLOPE0] = float(b.phi_in.slope(bd.location_m))
         if devices.has_cables:
-            p[mx.P_CABLE] = mx.CABLE_PAPER if options.cable == "paper" else mx.CABLE_CONSISTENT
+            p[mx.P_CABLE] = _CABLE_CODES[options.cable]
     return p
