@@ -17,6 +17,7 @@ from turbine.result import DOF_NAMES
 from .aero_coupling import NodalAeroDamping
 from .options import MultibodyOptions
 from .observe import Observer
+from .sensors import BladeSignals
 from .system import Assembly
 
 __all__ = ["StepDriver", "MAX_DISPLACEMENT_M", "CALIBRATION_FREE_S"]
@@ -94,6 +95,7 @@ class StepDriver:
         # controller: the collocated terms (own stroke and stroke rate) act through the damper's
         # spring and dashpot (implicit); the rest is applied each step (zero-order hold)
         self.G = None
+        self.est = None
         if case.controller is not None:
             G = np.asarray(case.controller.gain, dtype=float)
             self.G = G
@@ -106,8 +108,14 @@ class StepDriver:
             self.G_exp[np.arange(4), col] = 0.0
             self.G_exp[np.arange(4), 12 + col] = 0.0
             self.u_lim = np.array([*(b.force_limit_n for b in case.devices.blade), case.devices.nacelle.force_limit_n])
+            self.est = None
+            if case.controller.estimator is not None:
+                self._init_estimator(case, sec.x_nodes_m)
             if np.any(np.isfinite(self.u_lim)):
                 # saturation needs the whole force known at the start of the step
+                if self.est is not None:
+                    raise ModelInputError("the multibody LQG loop applies its collocated gain implicitly: "
+                                          "it has no actuator force limit (--force-limit inf)")
                 self.g_col_x[:] = 0.0
                 self.g_col_v[:] = 0.0
                 self.G_exp = G.copy()
@@ -144,6 +152,32 @@ class StepDriver:
         self.frames_blades = np.zeros((n_f, 3, asm.blade_coord.shape[1], 3))
         self.frames_dampers = np.zeros((n_f, 3, 3))
         self._pre_f = 1.0
+
+    def _init_estimator(self, case: Case, x_nodes_m):
+        """The LQG loop: the beams' own signals (sensors.py) into the steady Kalman filter sampled
+        at the solver's step; the collocated gain stays implicit, the rest acts on the estimate."""
+        est = case.controller.estimator
+        self.est = est.discrete(self.h)
+        self.signals = BladeSignals(case, self.obs, x_nodes_m)
+        self.xhat = np.zeros(24)
+        self.u_est = np.zeros(4)
+        self.noise_std = np.zeros(est.n_sensors) if est.noise_std is None else np.asarray(est.noise_std)
+        self.rng = np.random.default_rng(est.noise_seed)
+        self.y = None
+        from turbine.sensors import sensor_matrices
+        self.Sx, self.Sv = sensor_matrices(case)
+        self.Sv = self.Sv / self.h
+
+    def _estimate(self, x_ref):
+        """One sample of the filter on the last signals, less the reference's (x_ref now and a
+        sample before, as turbine.sensors.reference_signals); returns the held force -G_est x^."""
+        x_prev = self.controller.reference_at(self.t_now - self.h)[0]
+        y = self.y - self.Sx @ x_ref - self.Sv @ (x_ref - x_prev) \
+            + self.rng.standard_normal(self.noise_std.size) * self.noise_std
+        de = self.est
+        self.xhat = de.Ao @ self.xhat + de.Bo @ self.u_est + de.M @ y
+        self.u_est = -self.G_exp @ self.xhat
+        return self.u_est
 
     # ---- forces ---------------------------------------------------------------------------
     def set_loads(self, k_step: int, psi: float, omega: float = 0.0):
@@ -185,7 +219,14 @@ class StepDriver:
         k = self.k_pass.copy()
         c = self.c_pass.copy()
         f = np.zeros(4)
-        if self.G is not None:
+        if self.G is not None and self.est is not None:
+            x_ref = self.controller.reference_at(self.t_now)[0]
+            u = (self.G - self.G_exp) @ x_ref + self._estimate(x_ref)
+            self.u_explicit = u
+            k += self.g_col_x
+            c += self.g_col_v
+            f += u
+        elif self.G is not None:
             u = (self.controller.offsets(self.t_now)[0] if self.controller.orbit is not None else self.u_off) \
                 - self.G_exp @ x
             if self.controller.gain_table is not None:     # the periodic part, from the step's start state
@@ -335,6 +376,8 @@ class StepDriver:
                                         tension if self.has_d and self.asm.cables else None, -turned)
         self.set_loads(int(round(t1 / self.dt)) if t1 > 0 else 0, self.asm.psi_start + turned, self.speed(t1))
         if self.has_d:
+            if self.G is not None and self.est is not None:
+                self.y = self.signals.read(qv, vv, x, psi, psi_dot, self.h)
             self._set_dampers(self.obs.modal_state(qv, vv, (x, psi, psi_dot))[0] if self.G is not None else x)
         if self.progress and self.n > 0:
             pct = int(100 * max(t, 0.0) / (self.n * self.dt))

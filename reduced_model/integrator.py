@@ -26,6 +26,7 @@ import numpy as np
 from turbine.aero_coupling import add_generalized_damping, lookup
 
 from . import matrices as mx
+from .held_control import estimator_force, held_periodic_force
 
 __all__ = ["newmark", "one_way_arguments", "STATUS_OK", "STATUS_NONFINITE", "STATUS_DIVERGED", "STATUS_NEWTON"]
 
@@ -148,15 +149,8 @@ def _jacobian(Mf, Cf, Kf, Jc, G, u_dof, sat, cq, cv, S):
 
 
 @nb.njit(cache=True, fastmath=_FAST)
-def _held_periodic_force(dG, idx, q, v, out):
-    """out = dG[idx] [q; v]: the periodic part of the feedback from the step's start state."""
-    for k in range(4):
-        out[k] = np.dot(dG[idx, k, :_N], q) + np.dot(dG[idx, k, _N:], v)
-
-
-@nb.njit(cache=True, fastmath=_FAST)
 def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u0,
-            wind, tab, tab_w0, tab_dw, wts, dG, dG_idx):
+            wind, tab, tab_w0, tab_dw, wts, dG, dG_idx, est):
     """Integrate n_steps of size dt [s] from t = 0 over the 12 DOFs.
 
     p: parameter vector; pinned: (12,) bool, DOFs held at zero (absent dampers); F_ext:
@@ -165,7 +159,8 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     of each actuator (-1 = absent); max_abs: divergence bound on |q| [m]; u0 (n_steps+1, 4): the
     command offset [N], u = sat(u0 - G x) (u0 = G x_ref: about a reference state or orbit);
     dG (n_tab, 4, 24), dG_idx (n_steps+1,): a periodic gain's departure from G, held from the
-    step's start state (no rows: none).
+    step's start state (no rows: none); est: the LQG loop's estimator (held_control.py; no
+    rows: none), sampled at each step's start.
     Two-way aerodynamics (turbine/aero_coupling.py): wind (n_steps+1, 3, n_s) the station winds
     [m/s] (no rows: one-way), tab (n_s, n_u, 4) the section derivatives on the wind grid tab_w0 +
     k tab_dw, wts (n_s, 9) the modal weights; the damping is implicit, its change from t = 0
@@ -222,7 +217,8 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     d_aero = np.zeros((3, wts.shape[0], 4))
     Ca = np.zeros((_N, _N))
     dS = np.zeros((_N, _N))        # two-way: true-minus-used step matrix off the diagonal
-    has_ctrl = False
+    has_est = est[0].shape[0] > 0
+    has_ctrl = has_est
     for k in range(4):
         for j in range(2 * _N):
             if G[k, j] != 0.0:
@@ -233,8 +229,10 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     fc[:] = 0.0
     mx.cable_forces(q, p, fc, Jc, False)
     periodic_gain, u_per = dG.shape[0] > 0, np.zeros(4)
+    xhat, xhat_n, y_s = np.zeros(2 * _N), np.zeros(2 * _N), np.zeros(est[3].shape[0])
+    x_prev = np.concatenate((q - dt * v, v - dt * a))
     if periodic_gain:
-        _held_periodic_force(dG, dG_idx[0], q, v, u_per)
+        held_periodic_force(dG, dG_idx[0], q, v, u_per)
     for k in range(4):
         u[k] = 0.0
         if has_ctrl and u_dof[k] >= 0:
@@ -316,7 +314,9 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     for step in range(1, NT):
         t = step * dt
         if periodic_gain:
-            _held_periodic_force(dG, dG_idx[step - 1], q, v, u_per)
+            held_periodic_force(dG, dG_idx[step - 1], q, v, u_per)
+        if has_est:
+            estimator_force(est, step - 1, q, v, x_prev, xhat, y_s, xhat_n, u_per)
         _system_aero(t, step, p, pinned, Mf, Cf, Kf, ff, wind, tab, tab_w0, tab_dw, wts, d_aero, Ca)
         for i in range(_N):
             qs[i] = q[i] + dt * v[i] + (0.5 - _BETA) * dt * dt * a[i]

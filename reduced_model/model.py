@@ -12,8 +12,10 @@ from turbine.result import SimulationResult, package_version
 
 from . import matrices as mx
 from .dofs import ACTUATORS, ALL_DOFS, D, DN_IN
+from .held_control import no_estimator
 from .integrator import STATUS_DIVERGED, STATUS_NEWTON, STATUS_NONFINITE, newmark, one_way_arguments
 from .parameters import ModelOptions, build_parameters
+from .signals import estimator_arguments
 from .statespace import ReducedSystem
 
 __all__ = ["parameters_for", "system_for", "simulate", "static_equilibrium", "MAX_DISPLACEMENT_M"]
@@ -139,6 +141,9 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
         v0f[sys_.active] = v0
     G = case.controller.gain if case.controller is not None else np.zeros((4, 24))
     u0 = _command_offsets(case, t)
+    est = no_estimator()
+    if case.controller is not None and case.controller.estimator is not None:
+        G, est, u0 = estimator_arguments(case, t)       # the LQG loop (reduced_model/signals.py)
     u_dof = np.array([*D, DN_IN], dtype=np.int64) if case.devices.has_dampers else np.full(4, -1, np.int64)
     initial = case.initial
     if q0 is None and case.initial == "static":
@@ -155,7 +160,7 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
     qh, vh, uh, fch, status, fail = newmark(p, pinned, case.dt_s, case.n_steps, F, q0f, v0f,
                                             np.ascontiguousarray(G, dtype=float), u_lim, u_dof,
                                             MAX_DISPLACEMENT_M, np.ascontiguousarray(u0, dtype=float),
-                                            wind, tab, w0, dw, wts, *_periodic_gain(case, t))
+                                            wind, tab, w0, dw, wts, *_periodic_gain(case, t), est)
     wall = time.perf_counter() - t0
     n_ok = t.size if status == 0 else max(fail, 0)
     message = ""

@@ -5,6 +5,7 @@ from scipy.integrate import solve_ivp
 
 from reduced_model import matrices as mx
 from reduced_model.dofs import ALL_DOFS
+from reduced_model.held_control import no_estimator
 from reduced_model.integrator import newmark, one_way_arguments
 from reduced_model.model import simulate, system_for
 from reduced_model.parameters import ModelOptions, build_parameters
@@ -21,7 +22,7 @@ def _run(p, pinned, dt, T, q0, v0=None, F=None, G=None):
     F = np.zeros((n + 1, 12)) if F is None else F
     G = NO_U[0] if G is None else G
     return newmark(p, pinned, dt, n, F, q0, np.zeros(12) if v0 is None else v0, G, NO_U[1], NO_U[2], 1e3,
-                   np.zeros((n + 1, 4)), *one_way_arguments(), np.zeros((0, 4, 24)), np.zeros(n + 1, np.int64))
+                   np.zeros((n + 1, 4)), *one_way_arguments(), np.zeros((0, 4, 24)), np.zeros(n + 1, np.int64), no_estimator())
 
 
 def _energy(p, pinned, q, v):

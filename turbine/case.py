@@ -12,7 +12,12 @@ from .constants import MAX_ROTOR_SPEED_RPM, PAPER_ROTOR_SPEED_RPM
 from .devices import DeviceSet
 from .errors import ModelInputError, check_range
 
-__all__ = ["GeneralizedLoads", "StateFeedback", "Case"]
+__all__ = ["GeneralizedLoads", "StateFeedback", "Case", "CABLE_MODEL_NAMES"]
+
+CABLE_MODEL_NAMES = ("paper", "consistent", "consistent_compressed", "consistent_compressed_tilt")
+"""How a model without a real cable writes its forces (docs/model.md §5): the paper's Eq. 32-34,
+the consistent geometric spring, that with the outer blade's compression, and that with the
+moment of the damper's guide turning with the blade."""
 
 
 @dataclass(frozen=True)
@@ -69,7 +74,10 @@ class StateFeedback:
     the models keep the mean implicit and hold the departure over each step from the step's
     start state). x_ref is `reference` (24,), default zero: the static deflection under the mean
     loads, so the actuators do not fight a static deflection an internal force cannot change;
-    or the periodic `orbit` (the passive structure's response to gravity and the mean loads)."""
+    or the periodic `orbit` (the passive structure's response to gravity and the mean loads).
+    With an `estimator` the models feed it their sensors' signals (turbine/sensors.py) and apply
+    the gain's collocated terms (each damper's own stroke and rate, themselves measured) to the
+    signals and the rest to the estimate of x - x_ref (docs/vibration.md, "Output feedback")."""
     gain: np.ndarray                  # (4, 24)
     design: str = ""                  # how it was designed (for the record)
     reference: np.ndarray | None = None
@@ -77,6 +85,7 @@ class StateFeedback:
     orbit_period_s: float = 0.0
     gain_table: np.ndarray | None = None   # (n, 4, 24) a periodic gain over one period from t = 0 (gain: its mean)
     gain_period_s: float = 0.0
+    estimator: object | None = None   # a turbine.kalman.Estimator: output feedback (LQG) from the blade's signals
 
     def __post_init__(self):
         g = np.asarray(self.gain, dtype=float)
@@ -97,6 +106,8 @@ class StateFeedback:
             if gt.ndim != 3 or gt.shape[1:] != (4, 24) or not np.all(np.isfinite(gt)) or not self.gain_period_s > 0:
                 raise ModelInputError(f"periodic gain table has shape {gt.shape} (expected (n, 4, 24), finite) and "
                                       f"period {self.gain_period_s:g} s (> 0)")
+        if self.estimator is not None and self.gain_table is not None:
+            raise ModelInputError("an estimator (LQG) runs with a constant gain, not a periodic gain table")
 
     def gain_at(self, t: float) -> np.ndarray:
         """K(t) (4, 24): the table's step at t (periodic), or the constant gain."""
@@ -164,8 +175,8 @@ class Case:
             raise ModelInputError(f"duration = {self.duration_s:g} s is not a whole number of dt = {self.dt_s:g} s")
         if self.initial not in ("static", "rest"):
             raise ModelInputError(f"initial = {self.initial!r} is not one of static, rest")
-        if self.cable_model not in ("paper", "consistent"):
-            raise ModelInputError(f"cable = {self.cable_model!r} is not one of paper, consistent")
+        if self.cable_model not in CABLE_MODEL_NAMES:
+            raise ModelInputError(f"cable = {self.cable_model!r} is not one of {', '.join(CABLE_MODEL_NAMES)}")
         check_aero_mode(self.aero)
         if self.aero == "two-way":
             if self.loads is None or self.loads.derivatives is None:
