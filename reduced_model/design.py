@@ -7,6 +7,8 @@ The cable force is not in the design model, as in the paper; it enters as a dist
 """
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from turbine.case import Case, StateFeedback
@@ -17,7 +19,7 @@ from .dofs import ALL_DOFS
 from .model import _external_forces, static_equilibrium, system_for
 
 __all__ = ["DESIGN_MODELS", "REFERENCES", "design_lqr", "design_matrices", "mean_static_reference",
-           "stroke_aware_lqr", "h2_tuned_devices", "periodic_orbit"]
+           "stroke_aware_lqr", "vibration_lqr", "vibration_weights", "h2_tuned_devices", "periodic_orbit", "VIBRATION_WEIGHT_BETA"]
 
 DESIGN_MODELS = ("frozen", "averaged")
 
@@ -193,6 +195,42 @@ def stroke_aware_lqr(case: Case, stroke_fraction: float = 0.9, design: str = "fr
     return (StateFeedback(fb.gain, fb.design + f", stroke-aware damper weight {10**lw:.3g}", fb.reference, fb.orbit,
                           fb.orbit_period_s),
             {"weight": 10**lw, "stroke_m": s, "target_m": target})
+
+
+VIBRATION_WEIGHT_BETA = 1e-8
+"""R = beta I of the vibration-targeted LQR [1/N^2, with Q in 1/m^2]: measured on the reduced
+ATMD (12 m/s, TI 10 %, two-way, seed 7, docs/vibration.md): 1e-9 / 1e-8 / 1e-7 leave an edgewise-
+band std of 0.0094 / 0.0095 / 0.0101 m (TMD 0.0103) with 5.0 / 0.7 / 0.09 kN peak force: 1e-8
+takes nearly all the gain for a seventh of 1e-9's force."""
+
+VIBRATION_WEIGHT_OTHER = 1e-4
+"""Q's weight on every state but the blades' in-plane tips [1/m^2, 1/(m/s)^2]: small, so the
+damper strokes are free to move as a damper's must (a weight on them locks the damper)."""
+
+
+def vibration_weights(case: Case) -> np.ndarray:
+    """Q's diagonal (24,) of vibration_lqr over [q; q'] in ALL_DOFS order."""
+    from .modal import natural_frequencies
+    w_edge = 2 * np.pi * natural_frequencies(system_for(case))["blade_in_plane_hz"]
+    q = np.full(24, VIBRATION_WEIGHT_OTHER)
+    for name in ("q1_in", "q2_in", "q3_in"):
+        i = ALL_DOFS.index(name)
+        q[i], q[12 + i] = 1.0, 1.0 / w_edge**2
+    return q
+
+
+def vibration_lqr(case: Case, design: str = "frozen", beta: float = VIBRATION_WEIGHT_BETA,
+                  reference: str = "periodic", orbit: np.ndarray | None = None) -> tuple[StateFeedback, LQRDesign]:
+    """The LQR weighted on what a blade damper can act on: Q on the blades' in-plane tip
+    displacement (1 /m^2) and velocity (1 / (omega_edge^2 m^2/s^2), so the edgewise mode's two
+    states weigh alike), VIBRATION_WEIGHT_OTHER elsewhere, R = beta I. Q = I (Eq. 50) with the
+    stroke-aware damper weights instead penalizes the strokes a damper works with: measured, it
+    leaves the edgewise band 1.9 times the passive TMD's (docs/vibration.md)."""
+    s = system_for(case)
+    q = vibration_weights(case)
+    fb, d = design_lqr(case, design, beta=beta, q_weights=q[np.concatenate([s.active, 12 + s.active])],
+                       reference=reference, orbit=orbit)
+    return replace(fb, design=fb.design.replace(f"alpha=1, beta={beta:g}", f"vibration weights, beta={beta:g}")), d
 
 
 def h2_tuned_devices(turbine, kind: str = "tmd", rpm: float = 12.1, **device_kw):

@@ -191,7 +191,7 @@ def test_simulate_cli_json_and_recording(tmp_path, capsys):
     from validation.recording import read_scalars
     rrd = tmp_path / "run.rrd"
     assert main(["simulate", "--device", "atmd", "--duration", "40", "--seed", "2", "--pitch", "0",
-                 "--rrd", str(rrd), "--json"]) == 0
+                 "--weights", "stroke-aware", "--rrd", str(rrd), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     for k in ("tip_in_plane_m", "tip_out_of_plane_m"):
         assert set(out[k]) >= {"peak", "p2p", "std", "mean"}

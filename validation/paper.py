@@ -97,7 +97,8 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
             clipped[(wind, seed)] = loads_by[(wind, seed)].meta["clipped_fraction"]
         for label, dev, tension, wind, ti in PAPER_CASES:
             o = RunOptions(device=dev, tension_n=tension or 100e3, wind_m_s=wind, ti=ti, seed=seed,
-                           duration_s=duration_s, pitch_deg=pitch_deg, cable="paper", shear_exponent=shear_exponent)
+                           duration_s=duration_s, pitch_deg=pitch_deg, cable="paper", shear_exponent=shear_exponent,
+                           weights="stroke-aware", lqr_reference="mean_static")     # the paper's control
             if (wind, seed) not in design_by:
                 design_by[(wind, seed)] = make_loads(turbine, wind, ti, o.design_seed_used, duration_s, 0.01, 12.1,
                                                      pitch_deg, shear_exponent=shear_exponent, min_wind_m_s=PAPER_MIN_WIND_M_S)

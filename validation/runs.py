@@ -21,7 +21,10 @@ from turbine.loads import DEFAULT_SHEAR_EXPONENT, make_loads
 __all__ = ["RunOptions", "build_case", "run_model", "MODELS", "WEIGHTS", "TUNING_CHOICES"]
 
 MODELS = ("reduced", "multibody")
-WEIGHTS = ("stroke-aware", "paper")
+OBSERVERS = ("none", "kalman")
+"""'none': full-state feedback (the paper's assumption); 'kalman': a steady Kalman filter from the
+blade's signals (turbine/sensors.py, reduced_model/observer_design.py)."""
+WEIGHTS = ("vibration", "stroke-aware", "paper")
 TUNING_CHOICES = ("paper", "own", "den_hartog", "h2")
 
 
@@ -43,7 +46,7 @@ class RunOptions:
     pitch_deg: float | None = None
     cable: str = "paper"
     design: str = "frozen"
-    weights: str = "stroke-aware"
+    weights: str = "vibration"
     tuning: str = "paper"
     rotation_corrected: bool = False
     tmd_frequency_rad_s: float | None = None
@@ -57,7 +60,9 @@ class RunOptions:
     design_seed: int | None = None        # seed of the loads the stroke-aware weights are tuned on (default seed + 1000)
     aero: str = "one-way"                 # 'two-way': the blades' own velocities in the inflow (turbine/aero_coupling.py)
     shear_exponent: float = DEFAULT_SHEAR_EXPONENT   # power-law shear of the mean wind (0: uniform)
-    lqr_reference: str = "mean_static"    # what the LQR regulates about: 'periodic' the passive orbit (docs/vibration.md)
+    lqr_reference: str = "periodic"       # what the LQR regulates about: the passive orbit, or 'mean_static' (docs/vibration.md)
+    observer: str = "none"                # 'kalman': the LQG loop from the blade's sensors (docs/vibration.md)
+    sensor_noise: float = 1.0             # the sensors' noise over turbine/sensors.py's levels
 
     @property
     def design_seed_used(self) -> int:
@@ -72,6 +77,9 @@ class RunOptions:
             raise ModelInputError(f"--tuning = {self.tuning!r} is not one of {', '.join(TUNING_CHOICES)}")
         check_range("--tension", self.tension_n, 0.0, 1e7, "N")
         check_range("--shear", self.shear_exponent, 0.0, 1.0)
+        if self.observer not in OBSERVERS:
+            raise ModelInputError(f"--observer = {self.observer!r} is not one of {', '.join(OBSERVERS)}")
+        check_range("--sensor-noise", self.sensor_noise, 0.0, 1e6, lo_open=True)
         if self.lqr_reference not in ("mean_static", "periodic"):
             raise ModelInputError(f"--lqr-reference = {self.lqr_reference!r} is not one of mean-static, periodic")
         if self.lqr_reference == "periodic" and not self.rpm > 0:
@@ -182,10 +190,12 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
                 f"periodic system unstable (max |Floquet multiplier| = {r['max_floquet_multiplier']:.3f} > 1; a TMD "
                 f"at 1P is parametrically excited by gravity); pass --allow-unstable to run it anyway")
     if o.device in ("atmd", "ccatmd"):
-        from reduced_model.design import design_lqr, stroke_aware_lqr
+        from reduced_model.design import design_lqr, stroke_aware_lqr, vibration_lqr
         t0 = time.perf_counter()
         if o.weights == "paper":
             fb, _ = design_lqr(case, o.design, reference=o.lqr_reference)
+        elif o.weights == "vibration":
+            fb, _ = vibration_lqr(case, o.design, reference=o.lqr_reference)
         else:
             if design_loads is None:
                 # a measured field (--bts) has one realization: the weights are tuned on it
@@ -198,11 +208,14 @@ def build_case(tb, o: RunOptions, loads=None, design_loads=None) -> tuple[Case, 
                                        design=o.design, reference=o.lqr_reference)
             rec["design_seed"] = None if o.bts else o.design_seed_used
             info["stroke_aware"] = rec
-        if fb.orbit is not None and case.aero != "one-way" and o.weights != "paper":
+        if fb.orbit is not None and case.aero != "one-way" and o.weights == "stroke-aware":
             # the orbit of the run's own aerodynamics (the design ran one-way): two-way damping
             # moves the flap's periodic response a long way
             from reduced_model.design import periodic_orbit
             fb = replace(fb, orbit=periodic_orbit(case))
+        if o.observer == "kalman":
+            from reduced_model.observer_design import lqg_feedback
+            fb = lqg_feedback(case, fb, noise_scale=o.sensor_noise, seed=o.seed)
         case = replace(case, controller=fb)
         info["design"] = fb.design
         info["design_wall_s"] = time.perf_counter() - t0

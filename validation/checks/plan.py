@@ -52,8 +52,10 @@ def case_options(label: str, plan: ValidationPlan, cable: str):
     """RunOptions of a case label: 'none', 'tmd', 'atmd' or 'ccatmd<tension in kN>'."""
     from validation.runs import RunOptions
     dev, tension = ("ccatmd", float(label[6:]) * 1e3) if label.startswith("ccatmd") else (label, 0.0)
+    # the cross-model checks run the paper's control (Q = I, stroke-aware, about the static point)
     return RunOptions(device=dev, tension_n=tension or 100e3, wind_m_s=plan.wind_m_s, ti=plan.ti, seed=plan.seed,
-                      duration_s=plan.duration_s, rpm=plan.rpm, cable=cable, shear_exponent=plan.shear_exponent)
+                      duration_s=plan.duration_s, rpm=plan.rpm, cable=cable, shear_exponent=plan.shear_exponent,
+                      weights="stroke-aware", lqr_reference="mean_static")
 
 
 def plan_for_turbine(turbine, plan: ValidationPlan) -> ValidationPlan:

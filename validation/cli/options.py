@@ -29,7 +29,8 @@ __all__ = ["DEFAULT_SHEAR_EXPONENT", "DEVICES", "TUNINGS", "MULTIBODY_CABLES", "
 DEVICES = ("none", "tmd", "atmd", "ccatmd")
 TUNINGS = {"paper": "paper", "own": "own", "den-hartog": "den_hartog", "h2": "h2"}
 MULTIBODY_CABLES = {"steel": "steel", "constant-tension": "constant_tension"}
-REDUCED_CABLES = ("paper", "consistent")
+REDUCED_CABLES = {"paper": "paper", "consistent": "consistent", "consistent-compressed": "consistent_compressed",
+                  "consistent-compressed-tilt": "consistent_compressed_tilt"}
 MULTIBODY_SECTIONS = ("auto", "beamdyn", "report", "elastodyn")
 MULTIBODY_BLADES = ("ge", "ffrf")
 
@@ -151,9 +152,10 @@ def add_devices(p: argparse.ArgumentParser) -> None:
                    help="none, tmd (passive blade dampers), atmd (active, LQR), ccatmd (active, cable-connected; "
                         "default)")
     g.add_argument("--tension", type=float, default=100e3, help="cable pre-tension [N] (ccatmd; default 100e3)")
-    g.add_argument("--reduced-cable", default="paper", choices=REDUCED_CABLES,
-                   help="the reduced model's cable forces: paper (default; the paper's Eq. 32-34) or consistent "
-                        "(the consistent geometric spring)")
+    g.add_argument("--reduced-cable", default="paper", choices=tuple(REDUCED_CABLES),
+                   help="the reduced model's cable forces: paper (default; the paper's Eq. 32-34), consistent (the "
+                        "consistent geometric spring), consistent-compressed (and the outer blade's compression), "
+                        "consistent-compressed-tilt (and the moment of the damper's guide turning with the blade)")
 
 
 def add_damper_tuning(p: argparse.ArgumentParser) -> None:
@@ -178,14 +180,20 @@ def add_control(p: argparse.ArgumentParser, *, limits: bool = True) -> None:
     g = p.add_argument_group("control")
     g.add_argument("--design", default="frozen", choices=("frozen", "averaged"),
                    help="LQR design model: frozen (default; the system at t = 0) or averaged over one rotor revolution")
-    g.add_argument("--lqr-reference", default="mean-static", choices=("mean-static", "periodic"),
-                   help="what the LQR regulates about: mean-static (default; the static deflection under the mean "
-                        "loads) or periodic (the passive structure's periodic orbit under gravity and the mean loads: "
-                        "the feedback acts on the vibration only, docs/vibration.md)")
+    g.add_argument("--lqr-reference", default="periodic", choices=("periodic", "mean-static"),
+                   help="what the LQR regulates about: periodic (default; the passive structure's periodic orbit under "
+                        "gravity and the mean loads: the feedback acts on the vibration only, docs/vibration.md) or "
+                        "mean-static (the static deflection under the mean loads)")
     if limits:
-        g.add_argument("--weights", default="stroke-aware", choices=("stroke-aware", "paper"),
-                       help="LQR weights: stroke-aware (default; damper weights raised until strokes fit) or the "
-                            "paper's Q = I (Eq. 50)")
+        g.add_argument("--weights", default="vibration", choices=("vibration", "stroke-aware", "paper"),
+                       help="LQR weights: vibration (default; Q on the blades' in-plane tips, the strokes free), "
+                            "stroke-aware (Q = I with the damper weights raised until strokes fit) or the paper's Q = I "
+                            "(Eq. 50)")
+        g.add_argument("--observer", default="none", choices=("none", "kalman"),
+                       help="none (default; full-state feedback, the paper's assumption) or kalman: a steady Kalman "
+                            "filter from the strokes, stroke rates, accelerometers at the dampers and root moments")
+        g.add_argument("--sensor-noise", type=float, default=1.0,
+                       help="the sensors' noise as a multiple of their stated levels (default 1, docs/vibration.md)")
         g.add_argument("--stroke-limit", type=float, default=None,
                        help="+- damper stroke [m] (default: the paper's 1.5 m; on another blade scaled by its chord at "
                             "x0)")
@@ -207,12 +215,13 @@ def run_options(args, **loads):
     from validation.runs import RunOptions
     d = RunOptions()
     return RunOptions(
-        device=args.device, tension_n=args.tension, cable=args.reduced_cable, rpm=rotor_speed(args),
+        device=args.device, tension_n=args.tension, cable=REDUCED_CABLES[args.reduced_cable], rpm=rotor_speed(args),
         tuning=TUNINGS[args.tuning], rotation_corrected=args.rotation_corrected,
         tmd_frequency_rad_s=_tmd_frequency_rad_s(args), mass_ratio=args.mass_ratio,
         location_fraction=args.location, design=getattr(args, "design", d.design),
         lqr_reference=getattr(args, "lqr_reference", d.lqr_reference).replace("-", "_"),
-        weights=getattr(args, "weights", d.weights), stroke_limit_m=getattr(args, "stroke_limit", d.stroke_limit_m),
+        weights=getattr(args, "weights", d.weights), observer=getattr(args, "observer", d.observer),
+        sensor_noise=getattr(args, "sensor_noise", d.sensor_noise), stroke_limit_m=getattr(args, "stroke_limit", d.stroke_limit_m),
         force_limit_n=getattr(args, "force_limit", d.force_limit_n),
         wind_m_s=getattr(args, "wind", d.wind_m_s), ti=getattr(args, "ti", d.ti),
         seed=seed(args) if hasattr(args, "seed") else d.seed,
