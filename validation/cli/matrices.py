@@ -31,14 +31,14 @@ def run(args) -> tuple[int, dict]:
     t = check_range("--time", args.time, 0.0, 1e6, "s")
     rpm = options.rotor_speed(args)
     case = Case(tb, make_devices(args.device, tb, cable_tension_n=args.tension or 100e3, rpm=rpm), rpm=rpm,
-                cable_model=args.reduced_cable)
+                cable_model=options.REDUCED_CABLES[args.reduced_cable])
     s = system_for(case)
     M, C, K = s.mck(t)
     out = {"device": args.device, "time_s": t, "rpm": case.rpm, "dofs": list(s.dof_names),
            "M": M.tolist(), "C": C.tolist(), "K": K.tolist(), "forcing_N": s.forcing(t).tolist()}
     if case.devices.has_cables:
         out["K_cable"] = s.cable_stiffness().tolist()
-        out["cable_model"] = args.reduced_cable
+        out["cable_model"] = options.REDUCED_CABLES[args.reduced_cable]
     return EXIT_OK, out
 
 

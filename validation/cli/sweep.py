@@ -53,7 +53,7 @@ def run(args) -> tuple[int, dict]:
     check_writable(out_dir)          # its parent must exist and be writable; created once connected
     base = {"options": {"device": args.device, "duration_s": check_range("--duration", args.duration, 1.0, 3600.0, "s"),
                         "dt_s": args.dt, "wind_m_s": args.wind, "ti": args.ti, "rpm": options.rotor_speed(args),
-                        "cable": args.reduced_cable, "tension_n": args.tension,
+                        "cable": options.REDUCED_CABLES[args.reduced_cable], "tension_n": args.tension,
                         "shear_exponent": options.shear(args)},
             "turbine": args.turbine, "mode_shapes": args.mode_shapes}
     specs = sweep_cases(params, seeds, models, base)
