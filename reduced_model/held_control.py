@@ -1,7 +1,8 @@
 """The parts of the reduced model's control that are held over a step from the step's start
 (sample and hold, as a digital controller): a periodic gain's departure from its mean, and the
 LQG loop's estimator (turbine/kalman.py) with its feedback. Compiled with numba for the
-integrator (reduced_model/integrator.py)."""
+integrator (reduced_model/integrator.py). numba's on-disk cache of the integrator does not see
+edits here: after changing this file, delete reduced_model/__pycache__/integrator.*.nb[ci]."""
 from __future__ import annotations
 
 import numba as nb
@@ -21,32 +22,28 @@ def held_periodic_force(dG, idx, q, v, out):
 
 
 @nb.njit(cache=True, fastmath=_FAST)
-def estimator_force(est, k, q, v, x_prev, xhat, y, xn, out):
+def estimator_force(est, k, q, v, x_prev, xhat, xn, out):
     """One sample of the current estimator at step k and the force it holds until the next.
 
-    est = (Ao, Bo, M, Sx, Sv, G_est, y_off): the signals y = Sx x + Sv (x - x_prev) + y_off[k]
-    with x = [q; v] (Sv: the rates and accelerometers over the sample time; y_off: the noise
-    less the reference's signals; x_prev is then set to x), x^ <- Ao x^ + Bo u + M y with u = -out the force
-    held over the step just ended (the collocated loop is in the filter's plant), then out =
-    G_est x^ (the command is u0 - out - G_col x)."""
-    Ao, Bo, M, Sx, Sv, G_est, y_off = est
-    ny = y.size
-    for r in range(ny):
-        s = y_off[k, r]
-        for j in range(_N):
-            s += (Sx[r, j] * q[j] + Sx[r, _N + j] * v[j] + Sv[r, j] * (q[j] - x_prev[j])
-                  + Sv[r, _N + j] * (v[j] - x_prev[_N + j]))
-        y[r] = s
-    x_prev[:_N] = q
-    x_prev[_N:] = v
+    est = (Ao, Bo, W, cols, G_est, m_off): the update x^ <- Ao x^ + Bo u + M y_k with the
+    signals through the filter gain, M y_k = W z[cols] + m_off[k], z = [x; x_prev], x = [q; v]
+    (reduced_model/signals.py); u = -out the force held over the step just ended (the
+    collocated loop is in the filter's plant); then out = G_est x^ (the command is u0 - out -
+    G_col x) and x_prev = x."""
+    Ao, Bo, W, cols, G_est, m_off = est
+    nc = cols.shape[1]
+    z = np.empty(nc)
+    for c in range(nc):             # the signals' columns of [q; v; x_prev]
+        j = int(cols[0, c])
+        z[c] = q[j] if j < _N else (v[j - _N] if j < 2 * _N else x_prev[j - 2 * _N])
     for i in range(2 * _N):
-        s = 0.0
+        s = m_off[k, i]
         for j in range(2 * _N):
             s += Ao[i, j] * xhat[j]
+        for c in range(nc):
+            s += W[i, c] * z[c]
         for j in range(4):
             s -= Bo[i, j] * out[j]
-        for r in range(ny):
-            s += M[i, r] * y[r]
         xn[i] = s
     xhat[:] = xn
     for k4 in range(4):
@@ -54,9 +51,11 @@ def estimator_force(est, k, q, v, x_prev, xhat, y, xn, out):
         for j in range(2 * _N):
             s += G_est[k4, j] * xhat[j]
         out[k4] = s
+    x_prev[:_N] = q
+    x_prev[_N:] = v
 
 
 def no_estimator():
     """The integrator's estimator argument for a run without one."""
     z = np.zeros((0, 0))
-    return (z, z, z, z, z, z, z)
+    return (z, z, z, z, z, z)

@@ -229,7 +229,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
     fc[:] = 0.0
     mx.cable_forces(q, p, fc, Jc, False)
     periodic_gain, u_per = dG.shape[0] > 0, np.zeros(4)
-    xhat, xhat_n, y_s = np.zeros(2 * _N), np.zeros(2 * _N), np.zeros(est[3].shape[0])
+    xhat, xhat_n = np.zeros(2 * _N), np.zeros(2 * _N)
     x_prev = np.concatenate((q - dt * v, v - dt * a))
     if periodic_gain:
         held_periodic_force(dG, dG_idx[0], q, v, u_per)
@@ -316,7 +316,7 @@ def newmark(p, pinned, dt, n_steps, F_ext, q0, v0, G, u_limit, u_dof, max_abs, u
         if periodic_gain:
             held_periodic_force(dG, dG_idx[step - 1], q, v, u_per)
         if has_est:
-            estimator_force(est, step - 1, q, v, x_prev, xhat, y_s, xhat_n, u_per)
+            estimator_force(est, step - 1, q, v, x_prev, xhat, xhat_n, u_per)
         _system_aero(t, step, p, pinned, Mf, Cf, Kf, ff, wind, tab, tab_w0, tab_dw, wts, d_aero, Ca)
         for i in range(_N):
             qs[i] = q[i] + dt * v[i] + (0.5 - _BETA) * dt * dt * a[i]
