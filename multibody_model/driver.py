@@ -13,6 +13,8 @@ from turbine.case import Case
 from turbine.constants import RPM_TO_RAD_S
 from turbine.errors import ModelInputError, interrupt_signal
 from turbine.result import DOF_NAMES
+from turbine.sensors import (PERIODIC_MEAN_FORGETTING, azimuth_bins, azimuth_position, deviation_from_periodic_mean,
+                             sensor_matrices)
 
 from .aero_coupling import NodalAeroDamping
 from .options import MultibodyOptions
@@ -164,19 +166,21 @@ class StepDriver:
         self.noise_std = np.zeros(est.n_sensors) if est.noise_std is None else np.asarray(est.noise_std)
         self.rng = np.random.default_rng(est.noise_seed)
         self.y = None
-        from turbine.sensors import sensor_matrices
         self.Sx, self.Sv = sensor_matrices(case)
         self.Sv = self.Sv / self.h
+        self.u_mean = np.zeros((azimuth_bins(case, self.h) + 1, 4))
 
     def _estimate(self, x_ref):
         """One sample of the filter on the last signals, less the reference's (x_ref now and a
-        sample before, as turbine.sensors.reference_signals); returns the held force -G_est x^."""
+        sample before, as turbine.sensors.reference_signals); returns the held force -G_est x^
+        less its learned periodic mean (turbine/sensors.py)."""
         x_prev = self.controller.reference_at(self.t_now - self.h)[0]
         y = self.y - self.Sx @ x_ref - self.Sv @ (x_ref - x_prev) \
             + self.rng.standard_normal(self.noise_std.size) * self.noise_std
         de = self.est
         self.xhat = de.Ao @ self.xhat + de.Bo @ self.u_est + de.M @ y
-        self.u_est = -self.G_exp @ self.xhat
+        position = float(azimuth_position(self.case, self.t_now, self.u_mean.shape[0] - 1))
+        deviation_from_periodic_mean(self.u_mean, position, -self.G_exp @ self.xhat, PERIODIC_MEAN_FORGETTING, self.u_est)
         return self.u_est
 
     # ---- forces ---------------------------------------------------------------------------

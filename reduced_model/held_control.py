@@ -2,11 +2,14 @@
 (sample and hold, as a digital controller): a periodic gain's departure from its mean, and the
 LQG loop's estimator (turbine/kalman.py) with its feedback. Compiled with numba for the
 integrator (reduced_model/integrator.py). numba's on-disk cache of the integrator does not see
-edits here: after changing this file, delete reduced_model/__pycache__/integrator.*.nb[ci]."""
+edits here or in turbine/sensors.py: after changing them, delete
+reduced_model/__pycache__/integrator.*.nb[ci]."""
 from __future__ import annotations
 
 import numba as nb
 import numpy as np
+
+from turbine.sensors import deviation_from_periodic_mean
 
 __all__ = ["held_periodic_force", "estimator_force", "no_estimator"]
 
@@ -25,12 +28,13 @@ def held_periodic_force(dG, idx, q, v, out):
 def estimator_force(est, k, q, v, x_prev, xhat, xn, out):
     """One sample of the current estimator at step k and the force it holds until the next.
 
-    est = (Ao, Bo, W, cols, G_est, m_off): the update x^ <- Ao x^ + Bo u + M y_k with the
-    signals through the filter gain, M y_k = W z[cols] + m_off[k], z = [x; x_prev], x = [q; v]
-    (reduced_model/signals.py); u = -out the force held over the step just ended (the
-    collocated loop is in the filter's plant); then out = G_est x^ (the command is u0 - out -
-    G_col x) and x_prev = x."""
-    Ao, Bo, W, cols, G_est, m_off = est
+    est = (Ao, Bo, W, cols, G_est, m_off, mean, position, forgetting): the update x^ <- Ao x^ +
+    Bo u + M y_k with the signals through the filter gain, M y_k = W z[cols] + m_off[k],
+    z = [x; x_prev], x = [q; v] (reduced_model/signals.py); u = -out the force held over the
+    step just ended (the collocated loop is in the filter's plant); then out = G_est x^ less
+    its learned periodic mean at position[0, k] (turbine/sensors.py, which updates it; the
+    command is u0 - out - G_col x) and x_prev = x."""
+    Ao, Bo, W, cols, G_est, m_off, mean, position, forgetting = est
     nc = cols.shape[1]
     z = np.empty(nc)
     for c in range(nc):             # the signals' columns of [q; v; x_prev]
@@ -46,11 +50,13 @@ def estimator_force(est, k, q, v, x_prev, xhat, xn, out):
             s -= Bo[i, j] * out[j]
         xn[i] = s
     xhat[:] = xn
+    u = np.empty(4)
     for k4 in range(4):
         s = 0.0
         for j in range(2 * _N):
             s += G_est[k4, j] * xhat[j]
-        out[k4] = s
+        u[k4] = s
+    deviation_from_periodic_mean(mean, position[0, k], u, forgetting[0, 0], out)
     x_prev[:_N] = q
     x_prev[_N:] = v
 
@@ -58,4 +64,4 @@ def estimator_force(est, k, q, v, x_prev, xhat, xn, out):
 def no_estimator():
     """The integrator's estimator argument for a run without one."""
     z = np.zeros((0, 0))
-    return (z, z, z, z, z, z)
+    return (z,) * 9

@@ -1,13 +1,14 @@
 """What the reduced model's integrator needs to run the LQG loop (reduced_model/held_control.py):
 the gain's collocated part (each actuator's own stroke and rate, which its damper measures,
-applied in the implicit step), the filter sampled at the run's step, the signals' maps and
-the noise less the reference's signals."""
+applied in the implicit step), the filter sampled at the run's step, the signals' maps, the
+noise less the reference's signals, and the table of the command's learned periodic mean."""
 from __future__ import annotations
 
 import numpy as np
 
 from turbine.case import Case
-from turbine.sensors import collocated_split, sensor_matrices, sensor_noise
+from turbine.sensors import (PERIODIC_MEAN_FORGETTING, azimuth_bins, azimuth_position, collocated_split,
+                             sensor_matrices, sensor_noise)
 
 __all__ = ["estimator_arguments"]
 
@@ -31,5 +32,9 @@ def estimator_arguments(case: Case, t: np.ndarray):
         m_off += sensor_noise(fb.estimator.noise_std, t.size, fb.estimator.noise_seed) @ de.M.T
     W = np.hstack([Mx, -Mp])
     cols = np.flatnonzero(np.any(W != 0.0, axis=0))
-    est = tuple(np.ascontiguousarray(a, dtype=float) for a in (de.Ao, de.Bo, W[:, cols], cols[None, :], G_est, m_off))
+    n = azimuth_bins(case, h)
+    position = azimuth_position(case, t, n)
+    est = tuple(np.ascontiguousarray(a, dtype=float) for a in (
+        de.Ao, de.Bo, W[:, cols], cols[None, :], G_est, m_off, np.zeros((n + 1, 4)), position[None, :],
+        np.array([[PERIODIC_MEAN_FORGETTING]])))
     return G_col, est, np.ascontiguousarray(x_ref[1:] @ G_col.T)

@@ -131,3 +131,29 @@ def test_estimator_needs_a_constant_gain():
     fb = replace(fb, gain_table=np.tile(fb.gain, (4, 1, 1)), gain_period_s=5.0)
     with pytest.raises(ModelInputError, match="constant gain"):
         lqg_feedback(c, fb)
+
+
+def test_learned_periodic_mean_takes_the_1p_out_of_the_command():
+    """Gravity and no wind, regulated about the unloaded point: the filter reads the 1P sag as
+    a deviation and the estimate's force starts pushing at 1P; its learned azimuth-synchronous
+    mean (turbine/sensors.py) removes that in a few revolutions (lambda = 0.2 a revolution).
+    The estimate's force is the command less the collocated part, u + G_col x (x_ref = 0)."""
+    from turbine import load_turbine
+    from turbine.constants import RPM_TO_RAD_S
+    from turbine.vibration import harmonic_1p
+    tb = load_turbine()
+    c = Case(tb, make_devices("atmd", tb), rpm=12.1, duration_s=150.0, initial="rest", gravity=True)
+    fb, _ = design_lqr(c, "averaged", beta=1e-6)
+    c = replace(c, controller=lqg_feedback(c, fb, seed=3))
+    r = simulate(c)
+    assert not r.failed
+    T = 60 / 12.1
+    G_col, _ = collocated_split(c.controller.gain)
+    u_est = r.u + G_col @ np.vstack([r.q, r.qd])
+
+    def force_1p(a, b):
+        k = (r.t >= a * T) & (r.t < b * T)
+        return harmonic_1p(u_est[0][k], 12.1 * RPM_TO_RAD_S * r.t[k])[1]
+    first, last = force_1p(1, 3), force_1p(26, 30)
+    assert first > 100.0
+    assert last < 0.05 * first

@@ -15,6 +15,7 @@ And the nacelle: ``dn``, ``dn_rate`` (its damper's stroke and rate), ``an_side``
 """
 from __future__ import annotations
 
+import numba as nb
 import numpy as np
 
 from .case import Case, StateFeedback
@@ -22,7 +23,8 @@ from .errors import ModelInputError
 from .result import DOF_NAMES
 
 __all__ = ["SENSOR_NAMES", "SENSOR_KINDS", "DEFAULT_NOISE_STD", "noise_std", "sensor_noise", "COLLOCATED_DOF",
-           "collocated_split", "sensor_matrices", "reference_signals"]
+           "collocated_split", "sensor_matrices", "reference_signals", "PERIODIC_MEAN_FORGETTING",
+           "azimuth_bins", "azimuth_position", "deviation_from_periodic_mean"]
 
 _BLADE = ("d{i}", "d{i}_rate", "a{i}_in", "a{i}_out", "m{i}_edge", "m{i}_flap")
 SENSOR_NAMES = tuple(s.format(i=i) for i in (1, 2, 3) for s in _BLADE) + ("dn", "dn_rate", "an_side", "an_fore")
@@ -110,3 +112,39 @@ def reference_signals(case: Case, fb: StateFeedback, t: np.ndarray, h: float) ->
     Sx, Sv = sensor_matrices(case)
     x_ref = fb.reference_at(t)
     return x_ref @ Sx.T + (x_ref - fb.reference_at(t - h)) @ Sv.T / h
+
+
+PERIODIC_MEAN_FORGETTING = 0.2
+"""Weight of each new revolution in the command's learned azimuth-synchronous mean: a memory of
+about 5 revolutions (25 s at 12.1 rpm). As a comb filter its notches at k x 1P are about
+lambda / (pi T) = 0.013 Hz wide, far from the edgewise mode between 5P and 6P."""
+
+
+def azimuth_bins(case: Case, h: float) -> int:
+    """Bins of a learned periodic mean over one revolution: one a sample (1 if parked)."""
+    return max(1, int(round(60.0 / case.rpm / h))) if case.rpm > 0 else 1
+
+
+def azimuth_position(case: Case, t, n_bins: int):
+    """Position in a periodic-mean table of n_bins at time t: n_bins x (t / T mod 1)."""
+    return np.mod(np.asarray(t, dtype=float) / (60.0 / case.rpm), 1.0) * n_bins if case.rpm > 0 else 0.0 * t
+
+
+@nb.njit(cache=True)
+def deviation_from_periodic_mean(mean, position, y, forgetting, out):
+    """out = y - mean(position), then the mean moves toward y: mean(position) is the table
+    (n_bins + 1, n) interpolated at position in [0, n_bins) (the last row is the first again,
+    2 pi on), its two rows moved by forgetting x their interpolation weight (one revolution's
+    sample counts `forgetting`, spread over the two nearest bins)."""
+    n = mean.shape[0] - 1
+    b = int(position) % n
+    w = position - np.floor(position)
+    for r in range(y.shape[0]):
+        e = y[r] - ((1.0 - w) * mean[b, r] + w * mean[b + 1, r])
+        out[r] = e
+        mean[b, r] += forgetting * (1.0 - w) * e
+        mean[b + 1, r] += forgetting * w * e
+    if b == 0:
+        mean[n] = mean[0]
+    elif b + 1 == n:
+        mean[0] = mean[n]
