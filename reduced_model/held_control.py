@@ -24,33 +24,35 @@ def held_periodic_force(dG, idx, q, v, out):
         out[k] = np.dot(dG[idx, k, :_N], q) + np.dot(dG[idx, k, _N:], v)
 
 
-@nb.njit(cache=True, fastmath=_FAST)
+@nb.njit(cache=True, fastmath=_FAST, inline="always")
 def estimator_force(est, k, q, v, x_prev, xhat, xn, out):
     """One sample of the current estimator at step k and the force it holds until the next.
 
-    est = (Ao, Bo, W, cols, G_est, m_off, mean, position, forgetting): the update x^ <- Ao x^ +
-    Bo u + M y_k with the signals through the filter gain, M y_k = W z[cols] + m_off[k],
-    z = [x; x_prev], x = [q; v] (reduced_model/signals.py); u = -out the force held over the
-    step just ended (the collocated loop is in the filter's plant); then out = G_est x^ less
-    its learned periodic mean at position[0, k] (turbine/sensors.py, which updates it; the
-    command is u0 - out - G_col x) and x_prev = x."""
-    Ao, Bo, W, cols, G_est, m_off, mean, position, forgetting = est
-    nc = cols.shape[1]
-    z = np.empty(nc)
-    for c in range(nc):             # the signals' columns of [q; v; x_prev]
-        j = int(cols[0, c])
-        z[c] = q[j] if j < _N else (v[j - _N] if j < 2 * _N else x_prev[j - 2 * _N])
+    est = (Ao, Bo, M, Y, G_est, y_off, mean, position, forgetting, work) (reduced_model/
+    signals.py): the signals y_k = Y z + y_off[k], z = [q; v; x_prev] (Y's nonzero entries as
+    rows of (index in y, index in z, value); y_off the noise less the reference's signals); the
+    update x^ <- Ao x^ + Bo u + M y_k with u = -out the force held over the step just ended
+    (the collocated loop is in the filter's plant); then out = G_est x^ less its learned
+    periodic mean at position[0, k] (turbine/sensors.py, which updates it; the command is
+    u0 - out - G_col x) and x_prev = x. Inlined: a call with ten arrays costs as much again."""
+    Ao, Bo, M, Y, G_est, y_off, mean, position, forgetting, work = est
+    ny = y_off.shape[1]
+    y, u = work[0, :ny], work[0, ny:ny + 4]       # scratch: no allocation per step
+    for r in range(ny):
+        y[r] = y_off[k, r]
+    for e in range(Y.shape[0]):
+        j = int(Y[e, 1])
+        y[int(Y[e, 0])] += Y[e, 2] * (q[j] if j < _N else (v[j - _N] if j < 2 * _N else x_prev[j - 2 * _N]))
     for i in range(2 * _N):
-        s = m_off[k, i]
+        s = 0.0
         for j in range(2 * _N):
             s += Ao[i, j] * xhat[j]
-        for c in range(nc):
-            s += W[i, c] * z[c]
+        for r in range(ny):
+            s += M[i, r] * y[r]
         for j in range(4):
             s -= Bo[i, j] * out[j]
         xn[i] = s
     xhat[:] = xn
-    u = np.empty(4)
     for k4 in range(4):
         s = 0.0
         for j in range(2 * _N):
@@ -64,4 +66,4 @@ def estimator_force(est, k, q, v, x_prev, xhat, xn, out):
 def no_estimator():
     """The integrator's estimator argument for a run without one."""
     z = np.zeros((0, 0))
-    return (z,) * 9
+    return (z,) * 10

@@ -140,10 +140,11 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
     if v0 is not None:
         v0f[sys_.active] = v0
     G = case.controller.gain if case.controller is not None else np.zeros((4, 24))
-    u0 = _command_offsets(case, t)
     est = no_estimator()
     if case.controller is not None and case.controller.estimator is not None:
         G, est, u0 = estimator_arguments(case, t)       # the LQG loop (reduced_model/signals.py)
+    else:
+        u0 = _command_offsets(case, t)
     u_dof = np.array([*D, DN_IN], dtype=np.int64) if case.devices.has_dampers else np.full(4, -1, np.int64)
     initial = case.initial
     if q0 is None and case.initial == "static":
