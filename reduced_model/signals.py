@@ -27,10 +27,13 @@ def estimator_arguments(case: Case, t: np.ndarray):
     Y = np.hstack([Sx + Sv / h, -Sv / h])
     rows, cols = np.nonzero(Y)
     x_ref = fb.reference_at(np.concatenate([[t[0] - h], t]))
-    y_off = x_ref[:-1] @ (Sv / h).T
-    y_off -= x_ref[1:] @ (Sx + Sv / h).T
+    y_off, part = np.empty((t.size, Y.shape[0])), np.empty((t.size, Y.shape[0]))
     if fb.estimator.noise_std is not None:
-        y_off += sensor_noise(fb.estimator.noise_std, t.size, fb.estimator.noise_seed)
+        sensor_noise(fb.estimator.noise_std, fb.estimator.noise_seed, y_off)
+    else:
+        y_off[:] = 0.0
+    y_off += np.matmul(x_ref[:-1], (Sv / h).T, out=part)
+    y_off -= np.matmul(x_ref[1:], (Sx + Sv / h).T, out=part)
     n = azimuth_bins(case, h)
     position = azimuth_position(case, t, n)
     est = tuple(np.ascontiguousarray(a, dtype=float) for a in (

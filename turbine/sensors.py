@@ -55,9 +55,13 @@ def noise_std(scale: float = 1.0, overrides: dict | None = None) -> np.ndarray:
     return scale * np.array([std[k] for k in SENSOR_KINDS])
 
 
-def sensor_noise(std: np.ndarray, n_samples: int, seed: int) -> np.ndarray:
-    """(n_samples, n_sensor) Gaussian white noise of the given std, reproducible by seed."""
-    return np.random.default_rng(seed).standard_normal((n_samples, len(std))) * np.asarray(std)[None, :]
+def sensor_noise(std: np.ndarray, seed: int, out: np.ndarray) -> np.ndarray:
+    """out (n_samples, n_sensor) filled in place with Gaussian white noise of the given std,
+    reproducible by seed: a sample's draws in SENSOR_NAMES order, then the next sample's (the
+    same draws as one rng(seed).standard_normal(n_sensor) a sample)."""
+    np.random.default_rng(seed).standard_normal(out=out)
+    out *= np.asarray(std)[None, :]
+    return out
 
 
 COLLOCATED_DOF = np.array([1, 3, 5, 7])
