@@ -13,7 +13,7 @@ from turbine.case import Case
 from turbine.constants import RPM_TO_RAD_S
 from turbine.errors import ModelInputError, interrupt_signal
 from turbine.result import DOF_NAMES
-from turbine.sensors import (PERIODIC_MEAN_FORGETTING, azimuth_bins, azimuth_position, deviation_from_periodic_mean,
+from turbine.sensors import (azimuth_bins, azimuth_position, deviation_from_periodic_mean, periodic_mean_forgetting,
                              sensor_matrices)
 
 from .aero_coupling import NodalAeroDamping
@@ -180,7 +180,8 @@ class StepDriver:
         de = self.est
         self.xhat = de.Ao @ self.xhat + de.Bo @ self.u_est + de.M @ y
         position = float(azimuth_position(self.case, self.t_now, self.u_mean.shape[0] - 1))
-        deviation_from_periodic_mean(self.u_mean, position, -self.G_exp @ self.xhat, PERIODIC_MEAN_FORGETTING, self.u_est)
+        deviation_from_periodic_mean(self.u_mean, position, -self.G_exp @ self.xhat,
+                                     periodic_mean_forgetting(self.case, self.t_now), self.u_est)
         return self.u_est
 
     # ---- forces ---------------------------------------------------------------------------

@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 
 from turbine.case import Case
-from turbine.sensors import (PERIODIC_MEAN_FORGETTING, azimuth_bins, azimuth_position, collocated_split,
-                             sensor_matrices, sensor_noise)
+from turbine.sensors import (azimuth_bins, azimuth_position, collocated_split,
+                             periodic_mean_forgetting, sensor_matrices, sensor_noise)
 
 __all__ = ["estimator_arguments"]
 
@@ -38,5 +38,5 @@ def estimator_arguments(case: Case, t: np.ndarray):
     position = azimuth_position(case, t, n)
     est = tuple(np.ascontiguousarray(a, dtype=float) for a in (
         de.Ao, de.Bo, de.M, np.column_stack([rows, cols, Y[rows, cols]]), G_est, y_off, np.zeros((n + 1, 4)),
-        position[None, :], np.array([[PERIODIC_MEAN_FORGETTING]]), np.zeros((1, Y.shape[0] + 4))))
+        position[None, :], np.array([[periodic_mean_forgetting(case)]]), np.zeros((1, Y.shape[0] + 4))))
     return G_col, est, x_ref[1:] @ G_col.T

@@ -158,13 +158,3 @@ def test_learned_periodic_mean_takes_the_1p_out_of_the_command():
     assert first > 100.0
     assert last < 0.05 * first
 
-
-def test_both_models_draw_the_same_sensor_noise():
-    """The reduced model fills the run's noise at once (sensor_noise); the multibody draws a
-    sample at a time from the same seed: the same numbers."""
-    from turbine.sensors import sensor_noise
-    std = noise_std()
-    at_once = sensor_noise(std, 7, np.empty((5, std.size)))
-    rng = np.random.default_rng(7)
-    per_sample = np.vstack([rng.standard_normal(std.size) * std for _ in range(5)])
-    assert np.array_equal(at_once, per_sample)

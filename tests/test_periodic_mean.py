@@ -53,3 +53,24 @@ def test_interpolated_positions_learn_a_smooth_periodic_signal():
     y = np.cos(2 * np.pi * pos / N_BINS)
     e = _filter(y, pos, lam)
     assert np.max(np.abs(e[-N_BINS:])) < 0.5 * (2 * np.pi / N_BINS) ** 2     # linear interpolation of cos
+
+
+def test_parked_rotor_and_spin_up_learn_nothing():
+    """A parked rotor has no revolutions to average over (one bin updated every sample would be
+    a high-pass filter through the edgewise band), a spin-up before t = 0 no azimuth t / T: the
+    weight is zero there and the command passes whole."""
+    from turbine import load_turbine
+    from turbine.case import Case
+    from turbine.devices import make_devices
+    from turbine.sensors import periodic_mean_forgetting
+    tb = load_turbine()
+    dev = make_devices("atmd", tb)
+    assert periodic_mean_forgetting(Case(tb, dev, rpm=0.0)) == 0.0
+    turning = Case(tb, dev, rpm=12.1)
+    assert periodic_mean_forgetting(turning, -1.0) == 0.0
+    assert periodic_mean_forgetting(turning, 0.0) == PERIODIC_MEAN_FORGETTING
+    mean, out = np.zeros((2, 3)), np.zeros(3)
+    for k in range(100):
+        y = np.array([np.sin(0.3 * k), 1.0, -2.0])
+        deviation_from_periodic_mean(mean, 0.0, y, 0.0, out)
+        assert np.array_equal(out, y)

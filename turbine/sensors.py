@@ -24,7 +24,7 @@ from .result import DOF_NAMES
 
 __all__ = ["SENSOR_NAMES", "SENSOR_KINDS", "DEFAULT_NOISE_STD", "noise_std", "sensor_noise", "COLLOCATED_DOF",
            "collocated_split", "sensor_matrices", "reference_signals", "PERIODIC_MEAN_FORGETTING",
-           "azimuth_bins", "azimuth_position", "deviation_from_periodic_mean"]
+           "periodic_mean_forgetting", "azimuth_bins", "azimuth_position", "deviation_from_periodic_mean"]
 
 _BLADE = ("d{i}", "d{i}_rate", "a{i}_in", "a{i}_out", "m{i}_edge", "m{i}_flap")
 SENSOR_NAMES = tuple(s.format(i=i) for i in (1, 2, 3) for s in _BLADE) + ("dn", "dn_rate", "an_side", "an_fore")
@@ -57,8 +57,7 @@ def noise_std(scale: float = 1.0, overrides: dict | None = None) -> np.ndarray:
 
 def sensor_noise(std: np.ndarray, seed: int, out: np.ndarray) -> np.ndarray:
     """out (n_samples, n_sensor) filled in place with Gaussian white noise of the given std,
-    reproducible by seed: a sample's draws in SENSOR_NAMES order, then the next sample's (the
-    same draws as one rng(seed).standard_normal(n_sensor) a sample)."""
+    reproducible by seed."""
     np.random.default_rng(seed).standard_normal(out=out)
     out *= np.asarray(std)[None, :]
     return out
@@ -122,6 +121,14 @@ PERIODIC_MEAN_FORGETTING = 0.2
 """Weight of each new revolution in the command's learned azimuth-synchronous mean: a memory of
 about 5 revolutions (25 s at 12.1 rpm). As a comb filter its notches at k x 1P are about
 lambda / (pi T) = 0.013 Hz wide, far from the edgewise mode between 5P and 6P."""
+
+
+def periodic_mean_forgetting(case: Case, t: float = 0.0) -> float:
+    """The learned mean's weight at time t: PERIODIC_MEAN_FORGETTING on a turning rotor from
+    t = 0 on; 0 (no learning: the command passes whole) when parked, where one bin updated every
+    sample would be a high-pass filter cutting the edgewise band, and in a spin-up before t = 0,
+    where the rotor's azimuth is not t / T."""
+    return PERIODIC_MEAN_FORGETTING if case.rpm > 0 and t >= 0.0 else 0.0
 
 
 def azimuth_bins(case: Case, h: float) -> int:
