@@ -31,11 +31,32 @@ def _set(text: str, key: str, value) -> str:
     return new
 
 
-def _run(case, opt, exe, folder: Path, gravity: bool, maneuver: dict | None, aero: bool = True) -> dict:
+def _scale_beamdyn_shear(folder: Path, factor: float) -> None:
+    """Multiply the BeamDyn blade's shear stiffnesses K11, K22 at every station by factor."""
+    path = next(p for p in folder.glob("*BeamDyn_Blade.dat"))
+    lines = path.read_text().splitlines()
+    start = next(k for k, line in enumerate(lines) if "Distributed Properties" in line) + 1
+    k = start
+    while k < len(lines):
+        if len(lines[k].split()) == 1:               # a station's span fraction, then K (6 rows), M (6 rows)
+            for r in (0, 1):
+                row = lines[k + 1 + r].split()
+                row[r] = f"{float(row[r]) * factor:.6E}"
+                lines[k + 1 + r] = "   " + "    ".join(row)
+            k += 13
+        else:
+            k += 1
+    path.write_text("\n".join(lines) + "\n")
+
+
+def _run(case, opt, exe, folder: Path, gravity: bool, maneuver: dict | None, aero: bool = True,
+         shear_scale: float = 1.0) -> dict:
     from openfast_model.decks import write_decks
     from openfast_model.outputs import read_channels
     from openfast_model.runner import run_openfast
     fst = write_decks(case, folder, opt)
+    if shear_scale != 1.0:
+        _scale_beamdyn_shear(folder, shear_scale)
     text = fst.read_text()
     if not gravity:
         text = _set(text, "Gravity", 0.0)
@@ -80,6 +101,7 @@ def main(argv=None):
     a.add_argument("--gravity", default="off", choices=("on", "off"))
     a.add_argument("--aero", default="on", choices=("on", "off"),
                    help="off: no AeroDyn (the structural damping alone; excite it with --gravity on and a larger step)")
+    a.add_argument("--shear-scale", type=float, default=1.0, help="BeamDyn: scale the shear stiffnesses (1e3: rigid)")
     a.add_argument("--settle", type=float, default=30.0, help="[s] before the maneuver")
     a.add_argument("--decay", type=float, default=20.0, help="[s] after it")
     a.add_argument("--step", type=float, default=1.0, help="[deg] collective pitch step")
@@ -93,8 +115,10 @@ def main(argv=None):
     opt = replace(deck_options_for(case, o.wind_m_s, o.shear_exponent), preroll_s=0.0, blade=args.blade)
     maneuver = {"t_s": args.settle, "rate_deg_s": args.rate, "step_deg": args.step}
     with tempfile.TemporaryDirectory(prefix="ccatmd-edge-decay-") as tmp:
-        base = _run(case, opt, exe, Path(tmp) / "base", args.gravity == "on", None, args.aero == "on")
-        kick = _run(case, opt, exe, Path(tmp) / "kick", args.gravity == "on", maneuver, args.aero == "on")
+        base = _run(case, opt, exe, Path(tmp) / "base", args.gravity == "on", None, args.aero == "on",
+                    args.shear_scale)
+        kick = _run(case, opt, exe, Path(tmp) / "kick", args.gravity == "on", maneuver, args.aero == "on",
+                    args.shear_scale)
     t = np.asarray(base["Time"], float)
     dt = float(t[1] - t[0])
     keep = t >= args.settle + args.step / args.rate + 0.2
@@ -105,7 +129,7 @@ def main(argv=None):
               if abs(q.frequency_hz - p.frequency_hz) > 0.05 * p.frequency_hz]
     amp = modal_amplitudes(np.array([free["in"], free["out"]]), dt, [p] + others)[:, 0]
     ratio = amp[1] / amp[0]
-    res = {"blade": args.blade, "gravity": args.gravity, "aero": args.aero, "step_deg": args.step, "rate_deg_s": args.rate,
+    res = {"blade": args.blade, "gravity": args.gravity, "aero": args.aero, "shear_scale": args.shear_scale, "step_deg": args.step, "rate_deg_s": args.rate,
            "frequency_hz": p.frequency_hz, "damping_ratio": p.damping_ratio,
            "flap_content": float(abs(ratio) * np.sign(ratio.real)), "flap_phase_deg": float(np.degrees(np.angle(ratio))),
            "free_amplitude_m": float(np.max(np.abs(free["in"]))), "wall_s": base["_wall_s"] + kick["_wall_s"]}
