@@ -129,6 +129,23 @@ def test_existing_output_folder_is_refused_without_overwrite(tmp_path, capsys):
     assert (out / "report.md").read_text() == "old"
 
 
+def test_json_output_stays_one_object_when_a_library_prints(monkeypatch, capsys):
+    """With --json, stdout is the JSON object alone: what a library prints on the way (Exudyn's
+    solver warnings on a large multibody system) goes to stderr."""
+    import json
+
+    from validation.cli import bem
+
+    def noisy(args):
+        print("Python WARNING: a library talking")
+        return 0, {"ok": 1}
+    monkeypatch.setattr(bem, "run", noisy)
+    assert main(["bem", "--wind", "12", "--json"]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out) == {"ok": 1}
+    assert "a library talking" in captured.err
+
+
 def test_truncated_bts_exits_2(tmp_path, capsys):
     f = tmp_path / "wind.bts"
     f.write_bytes(b"\x07\x00" + b"\x00" * 50)

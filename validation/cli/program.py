@@ -8,6 +8,7 @@ SIGTERM, 130 Ctrl-C).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import signal
@@ -109,7 +110,10 @@ def main(argv=None) -> int:
         if not args.command:
             parser.print_help(sys.stderr)
             return EXIT_BAD_INPUT
-        code, out = args.run(args)
+        # with --json, stdout holds the one JSON object only: what the libraries print on the way
+        # (Exudyn's solver warnings, for one) goes to stderr
+        with contextlib.redirect_stdout(sys.stderr) if getattr(args, "json", False) else contextlib.nullcontext():
+            code, out = args.run(args)
     except ModelInputError as e:
         print(f"ccatmd: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
