@@ -6,9 +6,10 @@ steady and uniform, 12.1 rpm, pitch 0, AeroDyn's quasi-steady BEM in the time do
 --settle seconds all three blades pitch by --step degrees at --rate deg/s (ServoDyn's override
 maneuver, the same on each: a collective excitation); the same run without the maneuver is
 subtracted, and the collective in-plane tip deflection's free response is fitted by the matrix
-pencil (validation/identification.py), the pole nearest 1.11 Hz, with its out-of-plane content
-(collective out-of-plane over in-plane amplitude), as validation/damping.py does for our models. --gravity off makes the state time-invariant, as our decays. docs/openfast.md
-quotes the result.
+pencil (validation/identification.py), the pole nearest 1.11 Hz, as validation/damping.py does
+for our models. --gravity off makes the state time-invariant, as our decays; --aero off and
+--shear-scale take AeroDyn out and scale BeamDyn's shear. The runs of
+openfast_model/reference_data/edge_decays.json were made with it (docs/openfast.md).
 Run:  python scripts/openfast_edge_decay.py --openfast PATH --blade elastodyn|beamdyn [--gravity on|off]"""
 from __future__ import annotations
 
@@ -91,7 +92,7 @@ def main(argv=None):
     from openfast_model.model import deck_options_for
     from openfast_model.reference import LINEARIZATION_CASE
     from openfast_model.runner import find_openfast
-    from validation.identification import damped_mode_near, matrix_pencil, modal_amplitudes
+    from validation.identification import damped_mode_near
     from turbine import load_turbine
     from validation.openfast_cases import reference_turbine
     from validation.runs import RunOptions, build_case
@@ -122,17 +123,14 @@ def main(argv=None):
     t = np.asarray(base["Time"], float)
     dt = float(t[1] - t[0])
     keep = t >= args.settle + args.step / args.rate + 0.2
-    free = {k: (_collective(kick, k) - _collective(base, k))[keep] for k in ("in", "out")}
-    p = damped_mode_near(free["in"], dt, 1.11, rel_band=0.12)      # not the flap pole (0.74 Hz natural)
-    # the edge mode's out-of-plane content on the poles of both signals, as validation/damping.py
-    others = [q for k in ("in", "out") for q in matrix_pencil(free[k], dt)
-              if abs(q.frequency_hz - p.frequency_hz) > 0.05 * p.frequency_hz]
-    amp = modal_amplitudes(np.array([free["in"], free["out"]]), dt, [p] + others)[:, 0]
-    ratio = amp[1] / amp[0]
-    res = {"blade": args.blade, "gravity": args.gravity, "aero": args.aero, "shear_scale": args.shear_scale, "step_deg": args.step, "rate_deg_s": args.rate,
+    free = _collective(kick, "in")[keep] - _collective(base, "in")[keep]
+    p = damped_mode_near(free, dt, 1.11, rel_band=0.12)      # not the flap pole (0.74 Hz natural)
+    # (the edge pole's out-of-plane content is not fitted: the out-of-plane free response is the
+    # flap pole and the step's static shift, and its edge share came out 0.5-3, not a measurement)
+    res = {"blade": args.blade, "gravity": args.gravity, "aero": args.aero, "shear_scale": args.shear_scale,
+           "step_deg": args.step, "rate_deg_s": args.rate,
            "frequency_hz": p.frequency_hz, "damping_ratio": p.damping_ratio,
-           "flap_content": float(abs(ratio) * np.sign(ratio.real)), "flap_phase_deg": float(np.degrees(np.angle(ratio))),
-           "free_amplitude_m": float(np.max(np.abs(free["in"]))), "wall_s": base["_wall_s"] + kick["_wall_s"]}
+           "free_amplitude_m": float(np.max(np.abs(free))), "wall_s": base["_wall_s"] + kick["_wall_s"]}
     print(json.dumps(res))
     if args.json:
         Path(args.json).write_text(json.dumps(res, indent=1))
