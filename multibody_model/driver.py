@@ -14,7 +14,7 @@ from turbine.constants import RPM_TO_RAD_S
 from turbine.errors import ModelInputError, interrupt_signal
 from turbine.result import DOF_NAMES
 from turbine.sensors import (azimuth_bins, azimuth_position, deviation_from_periodic_mean, periodic_mean_forgetting,
-                             sensor_matrices)
+                             sensor_matrices, signals_of)
 
 from .aero_coupling import NodalAeroDamping
 from .options import MultibodyOptions
@@ -167,15 +167,14 @@ class StepDriver:
         self.rng = np.random.default_rng(est.noise_seed)
         self.y = None
         self.Sx, self.Sv = sensor_matrices(case)
-        self.Sv = self.Sv / self.h
         self.u_mean = np.zeros((azimuth_bins(case, self.h) + 1, 4))
 
     def _estimate(self, x_ref):
         """One sample of the filter on the last signals, less the reference's (x_ref now and a
-        sample before, as turbine.sensors.reference_signals); returns the held force -G_est x^
+        sample before, turbine.sensors.signals_of); returns the held force -G_est x^
         less its learned periodic mean (turbine/sensors.py)."""
         x_prev = self.controller.reference_at(self.t_now - self.h)[0]
-        y = self.y - self.Sx @ x_ref - self.Sv @ (x_ref - x_prev) \
+        y = self.y - signals_of(self.Sx, self.Sv, x_ref, x_prev, self.h) \
             + self.rng.standard_normal(self.noise_std.size) * self.noise_std
         de = self.est
         self.xhat = de.Ao @ self.xhat + de.Bo @ self.u_est + de.M @ y

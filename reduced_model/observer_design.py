@@ -15,7 +15,7 @@ import numpy as np
 from turbine.case import Case, StateFeedback
 from turbine.errors import ModelInputError
 from turbine.kalman import Estimator, zero_order_hold
-from turbine.sensors import SENSOR_NAMES, collocated_split, noise_std, sensor_matrices
+from turbine.sensors import SENSOR_NAMES, collocated_split, noise_std, sensor_matrices, signals_of
 from turbine.vibration import azimuth_synchronous_mean
 
 from .dofs import ALL_DOFS
@@ -120,7 +120,6 @@ def lqg_floquet(case: Case, fb: StateFeedback, gain_factors=(1.0,), h: float | N
     de = fb.estimator.discrete(h)
     G_col, G_est = collocated_split(fb.gain)
     Sx, Sv = sensor_matrices(case)
-    Sv = Sv / h
     Ca = two_way_damping(case, s) if case.aero == "two-way" else None
     N = max(1, int(round(s.period_s / h))) if s.omega > 0 else 1
 
@@ -143,7 +142,7 @@ def lqg_floquet(case: Case, fb: StateFeedback, gain_factors=(1.0,), h: float | N
         Ku = g * np.hstack([np.zeros((4, 24)), -G_est])      # the held force -g G_est e^
         for Phi, Gam in steps:
             Xn = np.hstack([Phi, np.zeros((24, 24))]) + Gam @ Ku
-            y = Sx @ Xn + Sv @ (Xn - X0)
+            y = signals_of(Sx, Sv, Xn.T, X0.T, h).T       # each column: a state's signals
             En = np.hstack([np.zeros((24, 24)), de.Ao]) + de.Bo @ Ku + de.M @ y
             Z = np.vstack([Xn, En]) @ Z
         return np.linalg.eigvals(Z)

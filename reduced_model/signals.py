@@ -8,7 +8,7 @@ import numpy as np
 
 from turbine.case import Case
 from turbine.sensors import (azimuth_bins, azimuth_position, collocated_split,
-                             periodic_mean_forgetting, sensor_matrices, sensor_noise)
+                             periodic_mean_forgetting, sensor_matrices, sensor_noise, signals_of)
 
 __all__ = ["estimator_arguments"]
 
@@ -28,12 +28,10 @@ def estimator_arguments(case: Case, t: np.ndarray):
     rows, cols = np.nonzero(Y)
     x_ref = fb.reference_at(np.concatenate([[t[0] - h], t]))
     y_off, part = np.empty((t.size, Y.shape[0])), np.empty((t.size, Y.shape[0]))
+    signals_of(Sx, Sv, x_ref[1:], x_ref[:-1], h, out=y_off, work=part)      # the reference's signals
+    np.negative(y_off, out=y_off)
     if fb.estimator.noise_std is not None:
-        sensor_noise(fb.estimator.noise_std, fb.estimator.noise_seed, y_off)
-    else:
-        y_off[:] = 0.0
-    y_off += np.matmul(x_ref[:-1], (Sv / h).T, out=part)
-    y_off -= np.matmul(x_ref[1:], (Sx + Sv / h).T, out=part)
+        y_off += sensor_noise(fb.estimator.noise_std, fb.estimator.noise_seed, part)
     n = azimuth_bins(case, h)
     position = azimuth_position(case, t, n)
     est = tuple(np.ascontiguousarray(a, dtype=float) for a in (

@@ -18,6 +18,7 @@ from multibody_model.aero_coupling import interpolation_matrix
 from turbine import load_turbine
 from turbine.aero_damping import frozen_induction_loads
 from turbine.bem import solve_bem
+from turbine.constants import PAPER_ROTOR_SPEED_RPM, RPM_TO_RAD_S
 from turbine.loads import aero_for
 from validation.damping import steady_case, decay_damping
 
@@ -26,7 +27,7 @@ ROT, POS = exu.OutputVariableType.RotationMatrix, exu.OutputVariableType.Positio
 REF = exu.ConfigurationType.Reference
 tb = load_turbine()
 aero = aero_for(tb)
-omega = 12.1 * np.pi / 30
+omega = PAPER_ROTOR_SPEED_RPM * RPM_TO_RAD_S
 U = np.full(aero.span_m.size, 12.0)
 res = solve_bem(aero, U, omega, 0.0)
 dth = 1e-4
@@ -87,8 +88,8 @@ def init(self, *a, **k):
 if SIGN != 0:
     D.StepDriver.__init__ = init
     D.StepDriver.set_loads = set_loads
-print("dpN/dtheta at 75 % span", np.interp(0.75 * 61.5, aero.span_m, DPN), "N/m/rad", flush=True)
+print("dpN/dtheta at 75 % span", np.interp(0.75 * tb.blade_length_m, aero.span_m, DPN), "N/m/rad", flush=True)
 for loaded in (True, False):
-    c = steady_case(tb, 12.0, 12.1, pitch_deg=0.0, mean_loads=loaded)
+    c = steady_case(tb, 12.0, PAPER_ROTOR_SPEED_RPM, pitch_deg=0.0, mean_loads=loaded)
     r = decay_damping("multibody", c, modes=("edge",))
     print(SIGN, "loaded" if loaded else "undeformed", {k: round(v, 4) for k, v in r["edge"].items()}, flush=True)

@@ -109,6 +109,10 @@ def main(argv=None):
     a.add_argument("--rate", type=float, default=20.0, help="[deg/s] its rate")
     a.add_argument("--json", default=None)
     args = a.parse_args(argv)
+    for name, v, lo in (("--step", args.step, 0.0), ("--rate", args.rate, 0.0), ("--shear-scale", args.shear_scale, 0.0),
+                        ("--settle", args.settle, 1.0), ("--decay", args.decay, 5.0)):
+        if not v > lo:
+            a.error(f"{name} = {v:g} must be > {lo:g}")       # exit 2, nothing run
     exe = find_openfast(args.openfast)
     tb = reference_turbine("beamdyn_steady_none", load_turbine())     # the deck with its BeamDyn blade
     o = RunOptions(**{**LINEARIZATION_CASE, "duration_s": args.settle + args.decay})

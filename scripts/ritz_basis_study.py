@@ -24,6 +24,7 @@ from scipy.linalg import eigh
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from beam_fe import _assemble  # noqa: E402  (the tests' independent FE)
+from turbine.constants import PAPER_ROTOR_SPEED_RPM, RPM_TO_RAD_S  # noqa: E402
 
 N_EL = 120
 
@@ -79,12 +80,12 @@ def _tip_in_plane(K, f, P=None) -> float:
 def main(argv=None):
     from turbine import load_turbine
     a = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    a.add_argument("--rpm", type=float, default=12.1)
+    a.add_argument("--rpm", type=float, default=PAPER_ROTOR_SPEED_RPM)
     a.add_argument("--turbine", default=None)
     args = a.parse_args(argv)
     tb = load_turbine(args.turbine)
     K0, M0 = _fe(tb, 0.0)
-    Kr, Mr = _fe(tb, args.rpm * 2 * np.pi / 60)
+    Kr, Mr = _fe(tb, args.rpm * RPM_TO_RAD_S)
     d = tb.deck.blades[0]
     K1, M1 = _assemble(d.span_fraction * tb.blade_length_m, np.ones_like(d.mass_per_length), d.edge_stiffness,
                        d.flap_stiffness, d.structural_twist_rad, N_EL, 0.0, 0.0)

@@ -13,6 +13,7 @@ from turbine.case import Case
 from turbine.devices import make_devices
 from turbine.errors import ModelInputError
 from turbine.kalman import Estimator, process_noise_covariance
+from turbine.result import DOF_NAMES
 from turbine.sensors import SENSOR_NAMES, collocated_split, noise_std, sensor_matrices
 
 
@@ -75,6 +76,17 @@ def test_sensor_maps_read_the_blade():
     assert Sv[SENSOR_NAMES.index("d3_rate"), 5] == 1.0
     ei = float(np.interp(0.0, tb.sections.x_m, tb.sections.ei_in))
     assert Sx[SENSOR_NAMES.index("m1_edge"), 0] == pytest.approx(ei * float(tb.blade.phi_in.curvature(0.0)))
+    # signals_of on a known motion: a stroke growing at 0.3 m/s reads that rate over any sample,
+    # the accelerometer reads the tip's velocity change times phi_in(x0), the stroke itself
+    from turbine.sensors import signals_of
+    h, d1, q1 = 0.01, DOF_NAMES.index("d1"), DOF_NAMES.index("q1_in")
+    x_before, x = np.zeros(24), np.zeros(24)
+    x_before[d1], x[d1] = 0.2, 0.2 + 0.3 * h
+    x_before[12 + q1], x[12 + q1] = 1.0, 1.5
+    y = signals_of(Sx, Sv, x, x_before, h)
+    assert y[SENSOR_NAMES.index("d1_rate")] == pytest.approx(0.3, rel=1e-12)
+    assert y[SENSOR_NAMES.index("d1")] == pytest.approx(0.2 + 0.3 * h, rel=1e-12)
+    assert y[SENSOR_NAMES.index("a1_in")] == pytest.approx(0.5 / h * float(tb.blade.phi_in(x0)), rel=1e-12)
     assert np.all(noise_std() > 0)
     with pytest.raises(ModelInputError, match="sensor noise scale"):
         noise_std(0.0)

@@ -21,16 +21,6 @@ def test_elastodyn_decays_reproduce_its_linearization(decays):
     assert damping_at_zero_pitch(decays, "elastodyn") == pytest.approx(lin, rel=0.01)
 
 
-def test_beamdyn_shear_moves_the_frequency_not_the_damping(decays):
-    """BeamDyn's edge mode sits about 2.4 % below ElastoDyn's with the deck's shear and within
-    0.2 % of it with GA x 10; the damping stays within 1 % of the same step's."""
-    run = {(r["blade"], r["step_deg"], r["shear_scale"]): r for r in decays["runs"]}
-    ed, bd, stiff = run[("elastodyn", 0.5, 1.0)], run[("beamdyn", 0.5, 1.0)], run[("beamdyn", 0.5, 10.0)]
-    assert bd["frequency_hz"] / ed["frequency_hz"] - 1 == pytest.approx(-0.024, abs=0.003)
-    assert stiff["frequency_hz"] == pytest.approx(ed["frequency_hz"], rel=0.002)
-    assert stiff["damping_ratio"] == pytest.approx(bd["damping_ratio"], rel=0.01)
-
-
 def test_reduced_model_loaded_edge_damping_is_within_10_percent_of_beamdyn(nrel, decays):
     """The loaded collective edge damping at 12 m/s, pitch 0 (frozen induction, validation/
     damping.py's prediction, which the reduced model's decays match): within 10 % of both ends

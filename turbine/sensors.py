@@ -18,12 +18,12 @@ from __future__ import annotations
 import numba as nb
 import numpy as np
 
-from .case import Case, StateFeedback
+from .case import Case
 from .errors import ModelInputError
 from .result import DOF_NAMES
 
 __all__ = ["SENSOR_NAMES", "SENSOR_KINDS", "DEFAULT_NOISE_STD", "noise_std", "sensor_noise", "COLLOCATED_DOF",
-           "collocated_split", "sensor_matrices", "reference_signals", "PERIODIC_MEAN_FORGETTING",
+           "collocated_split", "sensor_matrices", "signals_of", "PERIODIC_MEAN_FORGETTING",
            "periodic_mean_forgetting", "azimuth_bins", "azimuth_position", "deviation_from_periodic_mean"]
 
 _BLADE = ("d{i}", "d{i}_rate", "a{i}_in", "a{i}_out", "m{i}_edge", "m{i}_flap")
@@ -110,11 +110,14 @@ def sensor_matrices(case: Case) -> tuple[np.ndarray, np.ndarray]:
     return Sx, Sv
 
 
-def reference_signals(case: Case, fb: StateFeedback, t: np.ndarray, h: float) -> np.ndarray:
-    """(len(t), ny) the sensors' signals on the reference (no noise), sampled at h."""
-    Sx, Sv = sensor_matrices(case)
-    x_ref = fb.reference_at(t)
-    return x_ref @ Sx.T + (x_ref - fb.reference_at(t - h)) @ Sv.T / h
+def signals_of(Sx: np.ndarray, Sv: np.ndarray, x: np.ndarray, x_before: np.ndarray, h: float,
+               out: np.ndarray | None = None, work: np.ndarray | None = None) -> np.ndarray:
+    """The signals of states x (rows, or one state) with x_before a sample h earlier, as
+    sensor_matrices defines them: Sx x + Sv (x - x_before) / h. out, work: buffers of its shape
+    (for a whole run's signals, no temporaries)."""
+    out = np.matmul(x, (Sx + Sv / h).T, out=out)
+    out -= np.matmul(x_before, (Sv / h).T, out=work)
+    return out
 
 
 PERIODIC_MEAN_FORGETTING = 0.2
