@@ -4,8 +4,9 @@ has to be looked at, and so does a new failure). Keyed by plan; the full plan's 
 verdict of 2026-12-16 (README, 600 s, seed 1), after the fix of the flap-edge coupling's sign and
 with the two-way aerodynamics (the blades' velocities in the inflow)."""
 
-_RITZ = ("one assumed shape per direction (paper Eq. 49) makes the reduced model's in-plane mode 1.1 % stiffer "
-         "than the beam (finding frequency_gap_vs_bandwidth)")
+_RITZ = ("the paper's assumed in-plane shape (Eq. 49) makes the reduced model's in-plane mode 1.1 % stiffer than "
+         "the beam: a Rayleigh-Ritz stiffening of that shape (the sections' own first mode halves the gap), and the "
+         "multibody's 24 elements sit about 0.2 % below the converged beam (finding frequency_gap_vs_bandwidth)")
 _DRIFT = ("the 12 mHz in-plane frequency gap exceeds the 10.5 mHz half-power bandwidth at 0.48 % structural damping "
           "with one-way aerodynamics, so the resonant parts drift out of phase (finding frequency_gap_vs_bandwidth)")
 _BANDS = ("the in-plane tip response is 1P gravity (70-87 % of its variance) and the flap mode seen through the "
@@ -39,8 +40,8 @@ _FFRF_RESPONSE = ("the floating-frame blade's linear modes cannot follow the bea
                   "formulation.ffrf_vs_ge, docs/ffrf.md)")
 
 _EDGE_PEAK_OPENFAST = ("under the turbulent loads the reduced model's in-plane vibration peaks at 1.140 Hz, "
-                       "OpenFAST's (ElastoDyn, its own edge shape) at 1.114 Hz: +2.3 %, beyond 2 %; one assumed "
-                       "shape per direction (paper Eq. 49) also puts the rotating in-plane modes 1 % above the beam "
+                       "OpenFAST's (ElastoDyn, its own edge shape) at 1.114 Hz: +2.3 %, beyond 2 %; the paper's "
+                       "assumed in-plane shape (Eq. 49) also puts the rotating in-plane modes 1 % above the beam "
                        "(finding frequency_gap_vs_bandwidth); std, correlation (0.95) and the 1P part agree")
 
 _EDGE_PEAK_OPENFAST_MB = ("under the turbulent loads the multibody's in-plane vibration peaks at 1.086 Hz, OpenFAST's "

@@ -113,8 +113,9 @@ def frequency_gap_finding(freqs: dict, rpm: float, zeta: float = NREL_BLADE_DAMP
     fr, fm = freqs["reduced"]["rotating"]["blade_in_plane_hz"], freqs["multibody"]["rotating"]["blade_in_plane_hz"]
     bw = 2 * zeta * fm
     gap = fr - fm
-    side = (f"higher: its one assumed mode shape per direction ({shape}) constrains the beam, "
-            "a Rayleigh-Ritz stiffening"
+    side = (f"higher: its assumed in-plane shape ({shape}) constrains the beam, a Rayleigh-Ritz "
+            "stiffening of that shape (the sections' own first mode halves the gap; the multibody's "
+            "default elements sit about 0.2 % below the converged beam, docs/improved_model.md)"
             if gap > 0 else "lower than the beam's")
     if abs(gap) > bw:
         effect = (f"larger than the half-power bandwidth {1e3 * bw:.1f} mHz at the structural damping ratio "
