@@ -1,0 +1,172 @@
+"""The improved reduced model (reduced_model/improved/): its equations against their symbolic
+derivation, its blade against an independent beam FE (frequencies rotating and parked, static
+deflections), its integrator's invariants, and its start from another model's state."""
+import numpy as np
+import pytest
+import sympy as sp
+
+from beam_fe import blade_frequencies, static_tip_deflection_under_load
+from reduced_model.improved.basis import coupled_basis
+from reduced_model.improved.derivation import derive
+from reduced_model.improved.model import integrate, simulate, static_equilibrium
+from reduced_model.improved.system import improved_system
+from turbine import load_turbine
+from turbine.case import Case, GeneralizedLoads
+from turbine.constants import RPM_TO_RAD_S
+from turbine.devices import make_devices
+
+
+@pytest.fixture(scope="module")
+def nrel():
+    return load_turbine()
+
+
+def _deck_fe_args(tb):
+    d = tb.deck.blades[0]
+    return d.span_fraction * tb.blade_length_m, d.mass_per_length, d.edge_stiffness, d.flap_stiffness, \
+        d.structural_twist_rad
+
+
+def _integrals(tb, bs, keys, x0s):
+    """Numbers for the derivation's placeholders, integrated here from the shapes on the sections."""
+    sec = tb.sections
+    x, mu = sec.x_m, sec.mass_per_length
+    n = bs.n_modes
+    a = np.array([s(x) for s in bs.shapes_in])
+    b = np.array([s(x) for s in bs.shapes_out])
+    r = sec.hub_radius_m + x
+    vals = {}
+    for mon, sym in keys.items():
+        f = mu.copy()
+        for k in range(n):
+            f = f * a[k] ** mon[k] * b[k] ** mon[n + k]
+        vals[sym] = float(np.trapezoid(f * r ** mon[2 * n], x))
+    return vals
+
+
+@pytest.mark.parametrize("rpm,t", [(12.1, 0.37), (0.0, 0.0)])
+def test_matrices_equal_their_symbolic_derivation(nrel, rpm, t):
+    n = 2
+    dev = make_devices("tmd", nrel)
+    s = improved_system(nrel, dev, rpm, n_modes=n)
+    bs = s.basis
+    d = derive(n)
+    sy = d["symbols"]
+    vals = {sy["Omega"]: rpm * RPM_TO_RAD_S, sy["g"]: 9.80665, sy["psi0"]: 0.0, sy["Mn"]: nrel.nacelle.mass_kg,
+            sy["kns"]: nrel.nacelle.k_side_side_n_m, sy["knf"]: nrel.nacelle.k_fore_aft_n_m,
+            sy["cns"]: nrel.nacelle.c_side_side_n_s_m, sy["cnf"]: nrel.nacelle.c_fore_aft_n_s_m,
+            sy["mnd"]: dev.nacelle.mass_kg, sy["knd"]: dev.nacelle.stiffness_n_m, sy["cnd"]: dev.nacelle.damping_n_s_m}
+    for X, key in ((sy["Kb"], "bending"), (sy["Kg"], "centrifugal"), (sy["Kr"], "gravity"), (sy["Cb"], "damping")):
+        for i in range(n):
+            for j in range(n):
+                vals[X[i, j]] = float(getattr(bs, key)[i, j])
+    for i, dp in enumerate(sy["dampers"]):
+        bd = dev.blade[i]
+        a0, b0 = bs.values(bd.location_m)
+        vals.update({dp["m"]: bd.mass_kg, dp["k"]: bd.stiffness_n_m, dp["c"]: bd.damping_n_s_m,
+                     dp["r0"]: bs.hub_radius_m + bd.location_m})
+        vals.update({dp["a0"][k]: a0[k] for k in range(n)})
+        vals.update({dp["b0"][k]: b0[k] for k in range(n)})
+    vals.update(_integrals(nrel, bs, sy["integrals"], None))
+    vals[d["t"]] = t
+    M, C, K = s.mck(t)
+    for sym_m, num in ((d["M"], M), (d["C"], C), (d["K"], K)):
+        ref = np.array(sym_m.subs(vals).evalf(), dtype=float)
+        scale = np.max(np.abs(ref), axis=1, keepdims=True) + 1e-30
+        # the derivation integrates the mass terms on the shapes directly (trapezoid on the sections'
+        # grid), system.py through basis.py's Gram matrices: the same quadrature
+        assert np.max(np.abs(num - ref) / scale) < 1e-9
+    f0 = np.array(sp.Matrix(d["f0"]).subs(vals).evalf(), dtype=float).ravel()
+    assert np.allclose(s.forcing(t), f0, rtol=1e-9, atol=1e-9 * np.max(np.abs(f0)))
+
+
+@pytest.mark.parametrize("rpm", [0.0, 12.1])
+def test_blade_frequencies_match_an_independent_beam_fe(nrel, rpm):
+    """Nacelle held, no gravity: the four coupled modes give the beam FE's first flap and edge
+    frequencies (rotating: centrifugal stiffening and softening) within 0.2 %."""
+    s = improved_system(nrel, make_devices("none", nrel), rpm, gravity=False)
+    nb = s.basis.n_modes
+    M, _, K = s.mck(0.0)
+    blade = np.arange(nb)
+    w2 = np.sort(np.linalg.eigvals(np.linalg.solve(M[np.ix_(blade, blade)], K[np.ix_(blade, blade)])).real)
+    f = np.sqrt(w2) / (2 * np.pi)
+    ref, kinds = blade_frequencies(*_deck_fe_args(nrel), omega=rpm * RPM_TO_RAD_S,
+                                   hub_radius=nrel.deck.hub_radius_m)
+    first = {k: ref[kinds.index(k)] for k in ("in", "out")}
+    assert abs(f[0] / first["out"] - 1) < 2e-3
+    assert abs(f[1] / first["in"] - 1) < 2e-3
+
+
+@pytest.mark.parametrize("direction", ["out", "in"])
+def test_static_tip_under_a_line_load_matches_the_beam_fe(nrel, direction):
+    """A uniform line load, out of plane (the flap-edge coupled in-plane part the paper's model
+    truncates by 15 %) and in plane: the in-plane tip within 3 % of the beam FE's."""
+    s = improved_system(nrel, make_devices("none", nrel), 0.0, gravity=False)
+    bs = s.basis
+    span = np.linspace(0.0, bs.length_m, 200)
+    w_in, w_out = bs.station_weights(span)
+    F = np.zeros(s.n)
+    for i in range(3):
+        F[i * bs.n_modes:(i + 1) * bs.n_modes] = (w_out if direction == "out" else w_in).sum(axis=0)
+    q = static_equilibrium(s, 0.0, F, with_forcing=False)
+    tip_in = float(s.observe[0] @ q)
+    ref_in, _ = static_tip_deflection_under_load(*_deck_fe_args(nrel)[:1], *_deck_fe_args(nrel)[2:],
+                                                 load="uniform", direction=direction)
+    assert abs(tip_in / ref_in - 1) < 0.03
+
+
+def test_parked_undamped_free_vibration_keeps_its_energy(nrel):
+    """Newmark's average acceleration conserves a linear time-invariant undamped system's energy
+    (parked, no gravity, dashpots removed): to round-off over 2000 steps."""
+    s = improved_system(nrel, make_devices("tmd", nrel), 0.0, gravity=False)
+    s.X0["C"][:] = 0.0
+    q0 = np.zeros(s.n)
+    q0[:s.basis.n_modes] = [0.3, 0.5, 0.1, 0.05]
+    n = 2000
+    qh, vh, *_, status, _, _ = integrate(s, 0.01, n, np.zeros((n + 1, s.n)), q0, np.zeros(s.n),
+                                         np.zeros((4, s.n)), np.zeros((4, s.n)), np.zeros((n + 1, 4)),
+                                         np.full(4, np.inf))
+    assert status == 0
+    M, _, K = s.mck(0.0)
+    e = 0.5 * np.einsum("ti,ij,tj->t", vh, M, vh) + 0.5 * np.einsum("ti,ij,tj->t", qh, K, qh)
+    assert np.max(np.abs(e / e[0] - 1)) < 1e-9
+
+
+def test_started_from_a_state_reports_that_state(nrel):
+    """q0, v0 in the paper's DOFs (another model's state) are lifted onto the coupled modes and come
+    back exactly at t = 0."""
+    dev = make_devices("tmd", nrel)
+    case = Case(nrel, dev, rpm=12.1, duration_s=1.0)
+    rng = np.random.default_rng(3)
+    q0, v0 = rng.normal(0, 0.1, 12), rng.normal(0, 0.1, 12)
+    r = simulate(case, q0=q0, v0=v0)
+    assert np.allclose(r.q[:, 0], q0, atol=1e-12)
+    assert np.allclose(r.qd[:, 0], v0, atol=1e-12)
+
+
+def test_time_step_convergence_is_second_order(nrel):
+    """A gravity-loaded rotating run with a CCATMD cable: the RMS error of the in-plane tip against
+    dt = 2.5 ms falls by about 4x per halving of the step (Newmark is second order)."""
+    dev = make_devices("ccatmd", nrel, cable_tension_n=100e3)
+    tips = {}
+    for dt in (0.02, 0.01, 0.005, 0.0025):
+        case = Case(nrel, dev, rpm=12.1, duration_s=4.0, dt_s=dt, cable_model="consistent_compressed_tilt")
+        r = simulate(case)
+        tips[dt] = r.q[r.dof_names.index("q1_in")][:: int(round(0.02 / dt))]
+    e = [np.sqrt(np.mean((tips[dt] - tips[0.0025]) ** 2)) for dt in (0.02, 0.01, 0.005)]
+    assert 3.0 < e[0] / e[1] < 6.5 and 3.0 < e[1] / e[2] < 6.5
+
+
+def test_loads_must_come_along_the_span(nrel):
+    from turbine.errors import ModelInputError
+    t = np.linspace(0, 1, 101)
+    loads = GeneralizedLoads(t, {"q1_in": np.ones_like(t)})
+    case = Case(nrel, make_devices("none", nrel), rpm=12.1, duration_s=1.0, loads=loads)
+    with pytest.raises(ModelInputError, match="along the span"):
+        simulate(case)
+
+
+def test_basis_rejects_an_impossible_size(nrel):
+    from turbine.errors import ModelInputError
+    with pytest.raises(ModelInputError, match="n_modes"):
+        coupled_basis(nrel.sections, 0.005, 0.005, 0)
