@@ -35,6 +35,8 @@ def pytest_addoption(parser):
     parser.addoption("--validation-plan", default="quick", choices=("quick", "full"),
                      help="the plan `pytest -m validation` runs once (default quick)")
     parser.addoption("--validation-out", default=None, help="folder for its report.md and validate.rrd")
+    parser.addoption("--validation-reduced", default="paper", choices=("paper", "improved"),
+                     help="the reduced model the validation suite checks (default paper)")
 
 
 def _validation_selected(config) -> bool:
@@ -46,6 +48,7 @@ def _validation_selected(config) -> bool:
 def _validation_run(config):
     """Run the chosen plan once per session (both models, every check), writing its outputs."""
     if not hasattr(config, "_ccatmd_validation"):
+        import dataclasses
         import tempfile
         from pathlib import Path
 
@@ -54,6 +57,10 @@ def _validation_run(config):
         from validation.parallel import default_workers
         plan_name = config.getoption("--validation-plan")
         plan = ValidationPlan.quick() if plan_name == "quick" else ValidationPlan()
+        reduced = config.getoption("--validation-reduced")
+        plan = dataclasses.replace(plan, reduced=reduced)
+        if reduced != "paper":
+            plan_name = f"{plan_name}-{reduced}"
         out = Path(config.getoption("--validation-out") or tempfile.mkdtemp(prefix="ccatmd-validation-"))
         out.mkdir(parents=True, exist_ok=True)
         v = run_validation(load_turbine(), plan, verbose=True, workers=default_workers())

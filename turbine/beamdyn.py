@@ -201,4 +201,6 @@ def beamdyn_blade_sections(bd: BeamDynBlade, length_m: float, hub_radius_m: floa
     ef, ee = np.interp(x, xs, diag[:, 4]), np.interp(x, xs, diag[:, 5])
     beta = bd.twist_at(x / length_m) + np.interp(x, xs, theta)
     ei_in, ei_out, ei_io = twisted_stiffness(ee, ef, beta)
-    return BladeSections(x, mu, ei_in, ei_out, ei_io, beta, hub_radius_m, source="beamdyn")
+    # the shear stiffnesses along the chord and normal to it (diagonal_section's order)
+    ga_e, ga_f = np.interp(x, xs, diag[:, 1]), np.interp(x, xs, diag[:, 2])
+    return BladeSections(x, mu, ei_in, ei_out, ei_io, beta, hub_radius_m, source="beamdyn", ga_edge=ga_e, ga_flap=ga_f)

@@ -29,6 +29,8 @@ class BladeSections:
     twist_rad: np.ndarray     # [rad] structural twist, positive toward feather
     hub_radius_m: float
     source: str = "elastodyn"  # the deck they come from: 'elastodyn' or 'beamdyn'
+    ga_edge: np.ndarray | None = None   # [N] shear stiffness along the chord (BeamDyn); None: rigid in shear
+    ga_flap: np.ndarray | None = None   # [N] shear stiffness normal to the chord
 
     @property
     def length_m(self) -> float:

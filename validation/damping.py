@@ -53,15 +53,14 @@ def steady_case(turbine, wind_m_s: float, rpm: float, aero: str = "two-way", pit
                 meta=dict(wind_m_s=wind_m_s, pitch_deg=pitch, mean_loads=mean_loads, loads_set=loads))
 
 
-def predicted_damping(case: Case) -> dict:
+def predicted_damping(case: Case, reduced: str = "paper") -> dict:
     """{'edge'|'flap': {'frequency_hz' (damped, rotating frame), 'damping_ratio', 'structural_damping_ratio'}};
-    the edge mode also 'flap_content' (as the free decay's) and 'flap_phase_deg'."""
-    from reduced_model.modal import damped_multiblade_modes
-    from reduced_model.model import system_for
-    from reduced_model.stability import two_way_damping
-    s = system_for(case)
-    with_aero = damped_multiblade_modes(s, two_way_damping(case, s) if case.aero == "two-way" else None)
-    structural = damped_multiblade_modes(s)
+    the edge mode also 'flap_content' (as the free decay's) and 'flap_phase_deg'. reduced: whose
+    linearization (reduced_model/variants.py)."""
+    from reduced_model.variants import reduced_variant
+    v = reduced_variant(reduced)
+    with_aero = v.damped_modes(case, case.aero == "two-way")
+    structural = v.damped_modes(case, False)
     out = {}
     for name, (d, m) in MODES.items():
         out[name] = {"frequency_hz": float(with_aero[d][m]["rotating_hz"]),
@@ -74,10 +73,11 @@ def predicted_damping(case: Case) -> dict:
 
 
 def decay_damping(model: str, case: Case, predicted: dict | None = None, multibody_options=None,
-                  modes: tuple = tuple(MODES)) -> dict:
+                  modes: tuple = tuple(MODES), reduced: str = "paper") -> dict:
     """{'edge'|'flap': {'frequency_hz', 'damping_ratio'}} of the model's free decay about the
-    case's steady state (of the modes asked for: one pulse and decay each)."""
-    predicted = predicted or predicted_damping(case)
+    case's steady state (of the modes asked for: one pulse and decay each; reduced: which
+    reduced model when model is 'reduced')."""
+    predicted = predicted or predicted_damping(case, reduced)
     if model == "multibody":
         from multibody_model import MultibodyOptions
         # at the case's own dt, as the multibody's free-decay frequencies (multibody_model/frequencies.py)
@@ -85,13 +85,13 @@ def decay_damping(model: str, case: Case, predicted: dict | None = None, multibo
     loads = case.meta["loads_set"]
     meta = {k: v for k, v in case.meta.items() if k != "loads_set"}
     base = replace(case, meta=meta)
-    r0 = run_model(model, base, multibody_options)
+    r0 = run_model(model, base, multibody_options, reduced)
     if r0.failed:
         raise RuntimeError(f"{model}: steady run failed: {r0.message}")
     out = {}
     for name, (d, _) in ((m, MODES[m]) for m in modes):
         pl = with_pulse(case.turbine, loads, d, PULSE["p_n_m"], PULSE["duration_s"], azimuth0_rad=case.azimuth0_rad)
-        r1 = run_model(model, replace(base, loads=pl.as_case_loads()), multibody_options)
+        r1 = run_model(model, replace(base, loads=pl.as_case_loads()), multibody_options, reduced)
         if r1.failed:
             raise RuntimeError(f"{model}: free decay failed: {r1.message}")
         keep = r0.t > 2 * PULSE["duration_s"]

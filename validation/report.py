@@ -162,11 +162,31 @@ def calibration_table(cals) -> str:
     return "\n".join(rows)
 
 
+def gap_lines(v: dict) -> list:
+    """The paper's and the improved reduced model beside the multibody, on the paper's model's gaps."""
+    from validation.checks.improved_gaps import gap_rows
+    rows = gap_rows(v)
+    if not rows:
+        return []
+    pct = lambda x: "" if x is None else f"{x:+.2f} %"
+    out = ["## What the improved reduced model closes (the paper's model beside it, against the multibody)", "",
+           "| quantity | paper's model | improved | multibody | paper's gap | improved gap | target |",
+           "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        pts = r["quantity"].endswith("[%]")
+        gap = (lambda x: f"{x:+.2f} points") if pts else pct
+        out.append(f"| {r['quantity']} | {r['paper']:.4g} | {r['improved']:.4g} | {r['multibody']:.4g} | "
+                   f"{gap(r['paper_gap_pct'])} | {gap(r['improved_gap_pct'])} | {r['target']} |")
+    return out + [""]
+
+
 def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None) -> str:
     checks = [c for c in v["checks"] if not c.indicative]
     n_ind = len(v["checks"]) - len(checks)
     n_fail = sum(not c.passed for c in checks)
-    out = ["# ccatmd validate: reduced model vs multibody model", "",
+    reduced = v["plan"].get("reduced", "paper")
+    title = "reduced model" if reduced == "paper" else "improved reduced model (four coupled modes a blade)"
+    out = [f"# ccatmd validate: {title} vs multibody model", "",
            f"**{len(checks) - n_fail} of {len(checks)} checks pass** "
            f"({'all passed' if n_fail == 0 else f'{n_fail} failed'}"
            f"{f'; {n_ind} more are indicative on this short record' if n_ind else ''}). Wind {v['plan']['wind_m_s']:g} m/s, "
@@ -181,6 +201,7 @@ def validation_markdown(v: dict, figures: dict, seed: int, recording: str | None
     red = v.get("reduced_blade")
     if red:
         out += [f"Reduced model blade sections: **{red['sections']}**; mode shapes: " + ", ".join(red["mode_shapes"]) + ".", ""]
+    out += gap_lines(v)
     out += ["## Findings", ""]
     for f in v["findings"]:
         out.append(f"- **{f['name']}**: {f['text']}")

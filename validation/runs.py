@@ -249,10 +249,11 @@ def _check_time_step(case: Case):
                     hint=f"the fastest mode has a period of {t_min:.3f} s and needs {MIN_STEPS_PER_PERIOD} steps")
 
 
-def run_model(model: str, case: Case, multibody_options=None):
+def run_model(model: str, case: Case, multibody_options=None, reduced: str = "paper"):
+    """One run of `model` ('reduced': the variant `reduced`, reduced_model/variants.py)."""
     if model == "reduced":
-        from reduced_model import simulate
-        return simulate(case)
+        from reduced_model.variants import reduced_variant
+        return reduced_variant(reduced).simulate(case)
     if model == "multibody":
         from multibody_model import simulate
         return simulate(case, multibody_options)

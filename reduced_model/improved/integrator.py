@@ -13,6 +13,7 @@ import math
 import numba as nb
 import numpy as np
 
+from .aero import aero_damping
 from ..integrator import _FAST, STATUS_DIVERGED, STATUS_NEWTON, STATUS_NONFINITE, _lu, _lu_solve
 
 __all__ = ["newmark_improved", "cable_forces", "step_tables"]
@@ -125,12 +126,13 @@ def _controls(q, v, u0, Gq, Gv, u_lim, u, sat):
 
 @nb.njit(cache=True)
 def _dense_step(t, qn, vn, an, h, X0, Xc, Xs, fs, omega, psi0, B, F_step, Gq, Gv, u0_step, u_lim,
-                cable_model, tension, length, tip, dy, dz, outer, slope0, d0, q, M, C, K, f0, fc, J, S, piv, u, sat):
+                cable_model, tension, length, tip, dy, dz, outer, slope0, d0, q, M, C, K, f0, fc, J, S, piv, u, sat, Ca):
     """One step by Newton's method on the exact Jacobian (saturating actuators): q in place; True if
     it converged."""
     n = qn.size
     c1, c2 = 4.0 / (h * h), 2.0 / h
     _assemble(t, omega, psi0, X0, Xc, Xs, fs, M, C, K, f0)
+    C += Ca
     for it in range(_MAX_NEWTON):
         v = c2 * (q - qn) - vn
         a = c1 * (q - qn) - 2.0 * c2 * vn - an
@@ -198,9 +200,35 @@ def _lagged_product(lag_idx, lag_val, cs, x, out):
 
 
 @nb.njit(cache=True, fastmath=_FAST)
+def _right_hand_side(F_step, sn, cs, fs, M0, C0, y1, y2, mc_idx, mc_val, u0_step, Gv, B, y):
+    """y = M(t) y1 + C(t) y2 + f0(t) + F + B (u0 + Gv y2): the constant parts dense, the harmonics as
+    their few non-zero entries (rows, cols, blade, cos 0 / sin 1, M 0 / C 1)."""
+    n = y.size
+    for i_ in range(n):
+        acc = F_step[i_]
+        for i in range(3):
+            acc += sn[i] * fs[i, i_]
+        for j in range(n):
+            acc += M0[i_, j] * y1[j] + C0[i_, j] * y2[j]
+        y[i_] = acc
+    for e in range(mc_val.size):
+        i = mc_idx[e, 2]
+        f = (cs[i] if mc_idx[e, 3] == 0 else sn[i]) * mc_val[e]
+        y[mc_idx[e, 0]] += f * (y1[mc_idx[e, 1]] if mc_idx[e, 4] == 0 else y2[mc_idx[e, 1]])
+    for k in range(4):
+        uk = u0_step[k]
+        for j in range(n):
+            uk += Gv[k, j] * y2[j]
+        for i_ in range(n):
+            if B[i_, k] != 0.0:
+                y[i_] += B[i_, k] * uk
+
+
+@nb.njit(cache=True, fastmath=_FAST)
 def newmark_improved(X0, Xc, Xs, fs, omega, psi0, B, h, n_steps, F, q0, v0, Gq, Gv, u0, u_lim,
                      cable_model, tension, length, tip, dy, dz, outer, slope0, d0, observe, max_disp,
-                     Sinv, qn_i, Z1, Wc, Ws, Rc, Rs, mc_idx, mc_val, lag_idx, lag_val, inv_bound):
+                     Sinv, qn_i, Z1, Wc, Ws, Rc, Rs, mc_idx, mc_val, lag_idx, lag_val, inv_bound,
+                     wind, tab, tab_w0, tab_dw, Qa, aidx, Cbar):
     """Histories (q, v, u, cable force on each damper) over n_steps + 1 times, status and the
     failing step (status codes of reduced_model/integrator.py), the number of corrective solves.
 
@@ -208,7 +236,9 @@ def newmark_improved(X0, Xc, Xs, fs, omega, psi0, B, h, n_steps, F, q0, v0, Gq, 
     inverse Sinv, the nacelle side-to-side row and column (the cos/sin Psi couplings) exactly by
     Sherman-Morrison-Woodbury, the blades' gravity stiffness and the cables by the iteration
     q <- q - S~^-1 R(q), whose residual after each update is exactly dKg dq - d(f_cable). A
-    saturating actuator makes its step fall back to Newton on the exact Jacobian."""
+    saturating actuator makes its step fall back to Newton on the exact Jacobian. Two-way
+    aerodynamics (wind with rows, aero.py): the damping at the step's winds, its mean part Cbar in
+    the constant matrix, the rest in the iteration."""
     n = q0.size
     nt = n_steps + 1
     qh, vh = np.zeros((nt, n)), np.zeros((nt, n))
@@ -222,7 +252,14 @@ def newmark_improved(X0, Xc, Xs, fs, omega, psi0, B, h, n_steps, F, q0, v0, Gq, 
     y, x, w, r, g, dq = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
     qn, vn, an, qp, y1, y2 = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
     q, v = q0.copy(), v0.copy()
+    aero = wind.shape[0] > 0
+    Ca, dCa = np.zeros((n, n)), np.zeros((n, n))
     _assemble(0.0, omega, psi0, X0, Xc, Xs, fs, M, C, K, f0)
+    if aero:
+        for i in range(3):
+            cs[i] = math.cos(psi0 + 2.0 * math.pi * i / 3.0)
+        aero_damping(wind, 0, tab, tab_w0, tab_dw, Qa, aidx, cs, Ca)
+        C += Ca
     cable_forces(q, cable_model, tension, length, tip, dy, dz, outer, slope0, d0, fc, J, False)
     _controls(q, v, u0[0], Gq, Gv, u_lim, u, sat)
     a = f0 + F[0] + fc + B @ u - C @ v - K @ q
@@ -248,26 +285,15 @@ def newmark_improved(X0, Xc, Xs, fs, omega, psi0, B, h, n_steps, F, q0, v0, Gq, 
             y1[i_] = c1 * q[i_] + 2.0 * c2 * v[i_] + a[i_]
             y2[i_] = c2 * q[i_] + v[i_]
             qp[i_] = q[i_] + h * v[i_] + 0.5 * h * h * a[i_]
-        # rhs = M(t) y1 + C(t) y2 + f0 + F + B (u0 + Gv y2): the constant parts dense, the harmonics
-        # as their few non-zero entries
-        for i_ in range(n):
-            acc = F[step, i_]
-            for i in range(3):
-                acc += sn[i] * fs[i, i_]
-            for j in range(n):
-                acc += M0[i_, j] * y1[j] + C0[i_, j] * y2[j]
-            y[i_] = acc
-        for e in range(mc_val.size):
-            i = mc_idx[e, 2]
-            f = (cs[i] if mc_idx[e, 3] == 0 else sn[i]) * mc_val[e]
-            y[mc_idx[e, 0]] += f * (y1[mc_idx[e, 1]] if mc_idx[e, 4] == 0 else y2[mc_idx[e, 1]])
-        for k in range(4):
-            uk = u0[step, k]
-            for j in range(n):
-                uk += Gv[k, j] * y2[j]
+        _right_hand_side(F[step], sn, cs, fs, M0, C0, y1, y2, mc_idx, mc_val, u0[step], Gv, B, y)
+        if aero:
+            aero_damping(wind, step, tab, tab_w0, tab_dw, Qa, aidx, cs, Ca)
             for i_ in range(n):
-                if B[i_, k] != 0.0:
-                    y[i_] += B[i_, k] * uk
+                acc = 0.0
+                for j in range(n):
+                    acc += Ca[i_, j] * y2[j]
+                    dCa[i_, j] = c2 * (Ca[i_, j] - Cbar[i_, j])
+                y[i_] += acc
         # the nacelle row r(t) and column's S0^-1 image w(t)
         for j in range(n):
             rj, wj = 0.0, 0.0
@@ -279,6 +305,8 @@ def newmark_improved(X0, Xc, Xs, fs, omega, psi0, B, h, n_steps, F, q0, v0, Gq, 
         fc[:] = 0.0
         cable_forces(qp, cable_model, tension, length, tip, dy, dz, outer, slope0, d0, fc, J, False)
         _lagged_product(lag_idx, lag_val, cs, qp, g)
+        if aero:
+            g += dCa @ qp
         for i_ in range(n):
             x[i_] = y[i_] + fc[i_] - g[i_]
         _solve(Sinv, Z1, w, r, qn_i, x, q)
@@ -289,6 +317,8 @@ def newmark_improved(X0, Xc, Xs, fs, omega, psi0, B, h, n_steps, F, q0, v0, Gq, 
             for i_ in range(n):
                 dq[i_] = q[i_] - qp[i_]
             _lagged_product(lag_idx, lag_val, cs, dq, g)
+            if aero:
+                g += dCa @ dq
             big, res = 0.0, 0.0
             for i_ in range(n):
                 x[i_] = -(g[i_] - (fc1[i_] - fc[i_]))     # -R(q): exact after the last update
@@ -309,7 +339,7 @@ def newmark_improved(X0, Xc, Xs, fs, omega, psi0, B, h, n_steps, F, q0, v0, Gq, 
         if sat.any():
             converged = _dense_step(t, qn, vn, an, h, X0, Xc, Xs, fs, omega, psi0, B, F[step], Gq, Gv, u0[step],
                                     u_lim, cable_model, tension, length, tip, dy, dz, outer, slope0, d0, q, M, C, K,
-                                    f0, fc, J, S, piv, u, sat)
+                                    f0, fc, J, S, piv, u, sat, Ca)
             for i_ in range(n):
                 v[i_] = c2 * (q[i_] - qn[i_]) - vn[i_]
             _controls(q, v, u0[step], Gq, Gv, u_lim, u, sat)
@@ -340,11 +370,12 @@ def newmark_improved(X0, Xc, Xs, fs, omega, psi0, B, h, n_steps, F, q0, v0, Gq, 
     return qh, vh, uh, fch, 0, -1, n_solves
 
 
-def step_tables(s, h: float, Gq: np.ndarray, Gv: np.ndarray, J0: np.ndarray):
+def step_tables(s, h: float, Gq: np.ndarray, Gv: np.ndarray, J0: np.ndarray, Cbar: np.ndarray):
     """The constant iteration matrix's inverse and the harmonic parts (see newmark_improved):
-    (Sinv, qn index, Z1, Wc, Ws, Rc, Rs, coo_mc, coo_g, inv_bound). J0: the cables' tangent at rest."""
+    (Sinv, qn index, Z1, Wc, Ws, Rc, Rs, the harmonics' entries, the lagged entries, inv_bound). J0: the
+    cables' tangent at rest; Cbar: the mean two-way aerodynamic damping (zeros for one-way)."""
     c1, c2 = 4.0 / h**2, 2.0 / h
-    S0 = c1 * s.X0["M"] + c2 * s.X0["C"] + s.X0["K"] + s.B @ (Gq + c2 * Gv) - J0
+    S0 = c1 * s.X0["M"] + c2 * (s.X0["C"] + Cbar) + s.X0["K"] + s.B @ (Gq + c2 * Gv) - J0
     Sinv = np.linalg.inv(S0)
     qn = s.names.index("qn_in")
     n = s.n
@@ -380,7 +411,7 @@ def step_tables(s, h: float, Gq: np.ndarray, Gv: np.ndarray, J0: np.ndarray):
     worst = 0.0
     for t in np.arange(36) * T / 36:
         M, C, K = s.mck(t)
-        worst = max(worst, np.linalg.norm(np.linalg.inv(c1 * M + c2 * C + K + s.B @ (Gq + c2 * Gv) - J0
+        worst = max(worst, np.linalg.norm(np.linalg.inv(c1 * M + c2 * (C + Cbar) + K + s.B @ (Gq + c2 * Gv) - J0
                                                         - _lagged_matrix(coo_g, s, t)), np.inf))
     mc = np.array(coo_mc, dtype=float).reshape(-1, 6)
     lag = np.array(coo_g, dtype=float).reshape(-1, 4)

@@ -165,11 +165,16 @@ def damped_multiblade_modes(s: ImprovedSystem, damping_of_t=None, n_azimuth: int
     """The first blade mode of each kind with its damping ratio, structural damping plus
     damping_of_t(t) (an extra damping matrix on the active coordinates)."""
     cands = _candidates(s, _averaged_mbc(s, n_azimuth, damped=True, damping_of_t=damping_of_t))
+    a_tip, b_tip = s.basis.values(s.basis.length_m)
+    collective = [tr[0] for tr in _trios(s)[:s.basis.n_modes]]
     out = {}
     for d, by in cands.items():
         out[d] = {}
         for m, lst in by.items():
             if lst:
                 f, fr, z, share, v = min(lst, key=lambda x: x[1])
-                out[d][m] = {"fixed_hz": f, "rotating_hz": fr, "damping_ratio": z, "share": share}
+                # the collective tips' ratio, as the paper's model reports it (q1_out / q1_in)
+                tip_in, tip_out = a_tip @ v[collective], b_tip @ v[collective]
+                out[d][m] = {"fixed_hz": f, "rotating_hz": fr, "damping_ratio": z, "share": share,
+                             "collective_out_over_in": complex(tip_out / tip_in) if tip_in != 0 else complex(np.nan)}
     return out

@@ -12,6 +12,7 @@ from turbine.result import ACTUATOR_NAMES, DOF_NAMES, SimulationResult, package_
 
 from ..integrator import STATUS_DIVERGED, STATUS_NEWTON, STATUS_NONFINITE
 from ..model import MAX_DISPLACEMENT_M, _command_offsets
+from .aero import aero_tables, no_aero
 from .basis import DEFAULT_N_MODES
 from .integrator import cable_forces, newmark_improved, step_tables
 from .system import ImprovedSystem, improved_system
@@ -118,25 +119,25 @@ def _lift(s: ImprovedSystem, q_obs: np.ndarray, base: np.ndarray) -> np.ndarray:
 
 
 def integrate(s: ImprovedSystem, dt_s: float, n_steps: int, F: np.ndarray, q: np.ndarray, v: np.ndarray,
-              Gq: np.ndarray, Gv: np.ndarray, u0: np.ndarray, u_lim: np.ndarray):
+              Gq: np.ndarray, Gv: np.ndarray, u0: np.ndarray, u_lim: np.ndarray, aero=None):
     """The integrator's histories in the coordinates: (q, v, u, cable force, status, failing step,
-    corrective solves) (integrator.newmark_improved)."""
+    corrective solves) (integrator.newmark_improved); aero: aero.aero_tables for two-way loads."""
+    aero = aero if aero is not None else no_aero(s.n)
     X0, Xc, Xs = (np.ascontiguousarray(np.stack([X[k] for k in "MCK"])) for X in (s.X0, s.Xc, s.Xs))
     obs = np.ascontiguousarray(s.observe[s.observed_rows()])
     return newmark_improved(
         X0, Xc, Xs, np.ascontiguousarray(s.fs), s.omega, s.psi0, np.ascontiguousarray(s.B), dt_s, n_steps,
         np.ascontiguousarray(F), q, v, Gq, Gv, u0, u_lim, *_cable_arrays(s), obs, MAX_DISPLACEMENT_M,
-        *step_tables(s, dt_s, Gq, Gv, _cable_tangent(s)))
+        *step_tables(s, dt_s, Gq, Gv, _cable_tangent(s), aero[-1]), *aero)
 
 
 def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = None,
              raise_on_failure: bool = False, n_modes: int = DEFAULT_N_MODES) -> SimulationResult:
     """Integrate the case. q0, v0: a start in the paper's active DOFs (e.g. another model's state),
     lifted onto the coupled modes (the static state, then the least kinetic-energy correction)."""
-    if case.aero == "two-way":
-        raise ModelInputError("aero = 'two-way' is not in the improved reduced model yet (--reduced paper)")
     s = system_for(case, n_modes)
     t = case.time_s
+    aero = aero_tables(s, case.loads.derivatives, case.loads.wind_on_grid(t)) if case.aero == "two-way" else None
     F = generalized_forces(case, s, t)
     Gq, Gv = _gains(case, s)
     u0 = np.ascontiguousarray(_command_offsets(case, t), dtype=float)
@@ -156,7 +157,8 @@ def simulate(case: Case, q0: np.ndarray | None = None, v0: np.ndarray | None = N
         u_lim[3] = case.devices.nacelle.force_limit_n
     obs = np.ascontiguousarray(s.observe[s.observed_rows()])
     t0 = time.perf_counter()
-    qh, vh, uh, fch, status, fail, n_solves = integrate(s, case.dt_s, case.n_steps, F, q, v, Gq, Gv, u0, u_lim)
+    qh, vh, uh, fch, status, fail, n_solves = integrate(s, case.dt_s, case.n_steps, F, q, v, Gq, Gv, u0, u_lim,
+                                                                  aero)
     wall = time.perf_counter() - t0
     n_ok = t.size if status == 0 else max(fail, 0)
     q_obs, v_obs = obs @ qh[:n_ok].T, obs @ vh[:n_ok].T

@@ -77,8 +77,9 @@ def detuning_table(turbine, plan, loads) -> dict:
     """The reduced model's passive TMD (Luft damping, rotation-corrected) tuned at factors of its
     own rotating in-plane frequency, on the plan's loads: reductions of the blade-1 in-plane tip
     std, p2p and edgewise-band std against the uncontrolled run; and the paper's 6.67 rad/s."""
-    from reduced_model import simulate as red_sim
+    from reduced_model.variants import reduced_variant
     from validation.runs import RunOptions, build_case, own_in_plane_rad_s
+    red_sim = reduced_variant(plan.reduced).simulate
     own = own_in_plane_rad_s(turbine, plan.rpm)
     base = dict(wind_m_s=plan.wind_m_s, ti=plan.ti, seed=plan.seed, duration_s=plan.duration_s, rpm=plan.rpm,
                 cable="consistent")

@@ -16,26 +16,27 @@ MODEL_TOLERANCES = (("blade_in_plane_hz", "freq_models_in_plane"), ("blade_out_o
                     ("tower_side_side_hz", "freq_models_tower"), ("tower_fore_aft_hz", "freq_models_tower"))
 
 
-def reduced_frequencies(turbine, rpm: float) -> dict:
+def reduced_frequencies(turbine, rpm: float, reduced: str = "paper") -> dict:
     """The reduced model's natural frequencies [Hz], uncontrolled, at `rpm`."""
-    from reduced_model import natural_frequencies, system_for
+    from reduced_model.variants import reduced_variant
     from turbine.case import Case
     from turbine.devices import make_devices
-    return natural_frequencies(system_for(Case(turbine, make_devices("none", turbine), rpm=rpm)))
+    return reduced_variant(reduced).natural_frequencies(Case(turbine, make_devices("none", turbine), rpm=rpm))
 
 
-def reduced_multiblade(turbine, rpm: float) -> dict:
+def reduced_multiblade(turbine, rpm: float, reduced: str = "paper") -> dict:
     """The reduced model's multi-blade frequencies at `rpm`, without gravity."""
-    from reduced_model import system_for
-    from reduced_model.modal import multiblade_frequencies
+    from reduced_model.variants import reduced_variant
     from turbine.case import Case
     from turbine.devices import make_devices
-    return multiblade_frequencies(system_for(Case(turbine, make_devices("none", turbine), rpm=rpm, gravity=False)))
+    return reduced_variant(reduced).multiblade_frequencies(Case(turbine, make_devices("none", turbine), rpm=rpm,
+                                                                gravity=False))
 
 
-def frequency_table(turbine, rpm: float, mb_out: dict) -> dict:
+def frequency_table(turbine, rpm: float, mb_out: dict, reduced: str = "paper") -> dict:
     """{'reduced'|'multibody': {'parked'|'rotating': frequencies}} (the multibody's from its jobs)."""
-    return {"reduced": {"parked": reduced_frequencies(turbine, 0.0), "rotating": reduced_frequencies(turbine, rpm)},
+    return {"reduced": {"parked": reduced_frequencies(turbine, 0.0, reduced),
+                        "rotating": reduced_frequencies(turbine, rpm, reduced)},
             "multibody": {"parked": mb_out[("frequencies", 0.0)], "rotating": mb_out[("frequencies", rpm)]}}
 
 
@@ -93,14 +94,15 @@ def campbell_table(turbine, plan, mb_out: dict) -> dict:
     campbell = {"rpm": list(plan.campbell_rpm), "reduced": {k: [] for k in FREQUENCY_KEYS},
                 "multibody_rpm": list(plan.multibody_campbell_rpm), "multibody": {k: [] for k in FREQUENCY_KEYS}}
     for rpm in plan.campbell_rpm:
-        f = reduced_frequencies(turbine, rpm)
+        f = reduced_frequencies(turbine, rpm, plan.reduced)
         for k in FREQUENCY_KEYS:
             campbell["reduced"][k].append(f[k])
     for rpm in plan.multibody_campbell_rpm:
         f = mb_out[("frequencies", rpm)]
         for k in FREQUENCY_KEYS:
             campbell["multibody"][k].append(f[k])
-    campbell["multiblade"] = {"reduced": {str(r): reduced_multiblade(turbine, r) for r in plan.campbell_rpm if r > 0},
+    campbell["multiblade"] = {"reduced": {str(r): reduced_multiblade(turbine, r, plan.reduced)
+                                          for r in plan.campbell_rpm if r > 0},
                               "multibody": {str(r): mb_out[("frequencies", r)]["multiblade"]
                                             for r in plan.multibody_campbell_rpm if r > 0}}
     return campbell

@@ -54,8 +54,9 @@ def _window(res, t0: float):
 def openfast_section(turbine, plan, built: dict, mb_out: dict) -> tuple[list, dict, dict]:
     """(checks, runs by label, metrics by label) of every OpenFAST case."""
     from openfast_model.reference import SETTLE_S, load_reference
-    from reduced_model import simulate as red_sim
+    from reduced_model.variants import reduced_variant
     from turbine.errors import ModelInputError
+    red_sim = reduced_variant(plan.reduced).simulate
     checks, runs, metrics = [], {}, {}
     built = dict(built)
     folder = built.pop("_folder", None)

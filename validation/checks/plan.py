@@ -40,6 +40,7 @@ class ValidationPlan:
     openfast_cases: tuple = ("steady_none", "steady_tmd", "turbulent_none", "turbulent_tmd", "beamdyn_steady_none",
                              "beamdyn_turbulent_none")   # compared with OpenFAST (openfast_model/reference.py)
     openfast_executable: str | None = None                 # rerun them with this OpenFAST; None: the shipped results
+    reduced: str = "paper"          # the reduced model checked: 'paper' or 'improved' (reduced_model/variants.py)
 
     @classmethod
     def quick(cls):

@@ -38,7 +38,8 @@ def _log(msg, verbose):
 def _runs_of_case(label: str, case, plan: ValidationPlan, mb_out: dict) -> tuple[dict, list]:
     """The multibody runs of a case and the reduced runs started from their states at t = 0 (for a
     CCATMD with both cable models); the checks of runs that did not complete."""
-    from reduced_model import simulate as red_sim
+    from reduced_model.variants import reduced_variant
+    red_sim = reduced_variant(plan.reduced).simulate
     mb = mb_out[("run", label)]
     runs = {"multibody": mb}
     if mb.failed:
@@ -61,8 +62,8 @@ def _runs_of_case(label: str, case, plan: ValidationPlan, mb_out: dict) -> tuple
 
 def _case_families(label: str, case, runs: dict, metrics: dict, plan: ValidationPlan):
     """(checks, findings, calibrations) of one case's responses, strokes and cable."""
-    from reduced_model.static_split import static_in_plane_split
-    checks, findings = response_family(label, runs, metrics, lambda: static_in_plane_split(case))
+    from reduced_model.variants import reduced_variant
+    checks, findings = response_family(label, runs, metrics, lambda: reduced_variant(plan.reduced).static_in_plane_split(case))
     calibrations = []
     if case.devices.has_dampers:
         checks += stroke_checks(label, runs, metrics, case.devices.blade[0].stroke_limit_m)
@@ -116,9 +117,9 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
 
     # ---- frequencies and Campbell table ---------------------------------------------------
     _log("frequencies", verbose)
-    freqs = frequency_table(turbine, plan.rpm, mb_out)
+    freqs = frequency_table(turbine, plan.rpm, mb_out, plan.reduced)
     findings = [not_the_papers_finding(turbine), deck_mode_shapes_finding(turbine)] if not nrel else []
-    mbc = {"reduced": reduced_multiblade(turbine, plan.rpm), "multibody": freqs["multibody"]["rotating"]["multiblade"]}
+    mbc = {"reduced": reduced_multiblade(turbine, plan.rpm, plan.reduced), "multibody": freqs["multibody"]["rotating"]["multiblade"]}
     towers = {"tower_side_side_hz": turbine.nacelle.target_side_side_hz,
               "tower_fore_aft_hz": turbine.nacelle.target_fore_aft_hz}
     checks, calibrations = frequency_checks(freqs, mbc, plan.rpm, towers, nrel)
@@ -149,7 +150,8 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     damping = None
     if plan.two_way:
         from validation.damping import decay_damping
-        damping = {"predicted": decays[2], "reduced": decay_damping("reduced", decays[0], decays[2]),
+        damping = {"predicted": decays[2], "reduced": decay_damping("reduced", decays[0], decays[2],
+                                                                    reduced=plan.reduced),
                    "multibody": mb_out[("decay", "multibody")],
                    "multibody_unloaded": mb_out[("decay_unloaded", "multibody")]}
         checks += damping_checks(damping, plan, decays[0].meta["pitch_deg"])
@@ -165,7 +167,12 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         findings.append(f_finding)
     findings.append(frequency_gap_finding(freqs, plan.rpm, turbine.blade.damping_ratio_in, turbine.blade.phi_in.name))
     mark_indicative(checks, plan)
-    return dict(checks=checks, findings=findings, calibrations=calibrations, detuning=detuning, frequencies=freqs,
+    paper_reduced = None
+    if plan.reduced != "paper":
+        from .improved_gaps import paper_side
+        _log("the paper's model beside the improved one", verbose)
+        paper_reduced = paper_side(turbine, plan, runs, built, decays)
+    return dict(checks=checks, paper_reduced=paper_reduced, findings=findings, calibrations=calibrations, detuning=detuning, frequencies=freqs,
                 campbell=campbell, metrics=metrics, damping=damping, formulation=formulation,
                 multibody_sections=freqs["multibody"]["parked"].get("sections"),
                 reduced_blade=turbine.blade_description(), runs=runs, loads=loads, openfast_runs=of_runs,

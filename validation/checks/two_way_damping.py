@@ -12,7 +12,7 @@ def decay_cases(turbine, plan) -> tuple:
     and the structural + linearized aerodynamic damping predicted for them."""
     from validation.damping import predicted_damping, steady_case
     damp_case = steady_case(turbine, plan.wind_m_s, plan.rpm, "two-way")
-    damp_pred = predicted_damping(damp_case)
+    damp_pred = predicted_damping(damp_case, plan.reduced)
     damp_case_unloaded = steady_case(turbine, plan.wind_m_s, plan.rpm, "two-way", mean_loads=False)
     return damp_case, damp_case_unloaded, damp_pred
 

@@ -22,6 +22,7 @@ def add_parser(sub) -> None:
     options.add_json(p)
     p.add_argument("--model", default="reduced", choices=("reduced", "multibody", "all"),
                    help="which model: reduced (default), multibody or all")
+    options.add_reduced(p)
     g = p.add_argument_group("wind and aerodynamics (damping ratios)")
     options.add_wind(g, default=None,
                      help="steady uniform wind [m/s]: adds the damping ratios of the collective edge and flap modes "
@@ -45,7 +46,7 @@ def _references(op) -> dict:
 
 
 def run(args) -> tuple[int, dict]:
-    from reduced_model import natural_frequencies, system_for
+    from reduced_model.variants import reduced_variant
     from turbine.case import Case
     from turbine.devices import make_devices
     rpm = options.rotor_speed(args)
@@ -61,13 +62,16 @@ def run(args) -> tuple[int, dict]:
                 from multibody_model.frequencies import natural_frequencies as mb_frequencies
                 f = mb_frequencies(tb, r, options.multibody_options(args))
             else:
-                f = natural_frequencies(system_for(Case(tb, make_devices("none", tb), rpm=r)))
+                f = reduced_variant(args.reduced).natural_frequencies(Case(tb, make_devices("none", tb), rpm=r))
             res[label] = {"rpm": r, **f}
         at = res["rotating"]
         entry = {k: at[k] for k in FREQUENCY_KEYS}
         entry["rpm"] = rpm
         if name == "reduced":
             entry["blade"] = tb.blade_description()
+            entry["reduced"] = args.reduced
+            entry["multiblade"] = reduced_variant(args.reduced).multiblade_frequencies(
+                Case(tb, make_devices("none", tb), rpm=rpm, gravity=False))
         entry["parked"] = res["parked"]
         entry["rotating"] = res["rotating"]
         entry["change_with_speed_percent"] = {k: 100.0 * (at[k] / res["parked"][k] - 1.0) for k in FREQUENCY_KEYS}
@@ -109,7 +113,7 @@ def _damping(args, tb, rpm, models, out):
     out["wind_m_s"] = args.wind
     for label, r in (("parked", 0.0), ("rotating", rpm)):
         case = steady_case(tb, args.wind, r, args.aero, pitch_deg=args.pitch)
-        pred = predicted_damping(case)
+        pred = predicted_damping(case, args.reduced)
         for name in models:
             if name == "reduced":
                 d = {m: {"frequency_hz": v["frequency_hz"], "damping_ratio": v["damping_ratio"],

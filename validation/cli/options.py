@@ -35,6 +35,14 @@ MULTIBODY_SECTIONS = ("auto", "beamdyn", "report", "elastodyn")
 MULTIBODY_BLADES = ("ge", "ffrf")
 
 
+def add_reduced(p: argparse.ArgumentParser) -> None:
+    """--reduced: which reduced model runs (reduced_model/variants.py)."""
+    p.add_argument("--reduced", default="paper", choices=("paper", "improved"),
+                   help="the reduced model: paper (default, the 12-DOF model of Fitzgerald & Basu 2014, for "
+                        "reproduction) or improved (four coupled modes a blade from its sections, "
+                        "docs/improved_model.md)")
+
+
 # --- the turbine ----------------------------------------------------------------------------
 def add_turbine(p: argparse.ArgumentParser, *, rpm: bool = True, mode_shapes: bool = True,
                 beamdyn: bool = True) -> None:

@@ -24,6 +24,7 @@ def add_parser(sub) -> None:
     options.add_seed(p)
     p.add_argument("--model", default="reduced", choices=("reduced", "multibody"),
                    help="which model runs: reduced (default) or multibody")
+    options.add_reduced(p)
     g = p.add_argument_group("wind and aerodynamics")
     options.add_wind(g, default=12.0, help="mean hub wind [m/s] (default 12)")
     options.add_turbulence(g)
@@ -55,8 +56,8 @@ def run(args) -> tuple[int, dict]:
         # refused before the loads and the controller are made, not after
         raise ModelInputError("--multibody-blade ffrf takes --aero one-way only (two-way: --multibody-blade ge)")
     case, loads, info = build_case(tb, o)
-    res = run_model(args.model, case, mb)
-    out = {"model": args.model, "device": o.device, "cable": o.cable, "tension_N": o.tension_n,
+    res = run_model(args.model, case, mb, args.reduced)
+    out = {"model": args.model, "reduced": args.reduced if args.model == "reduced" else None, "device": o.device, "cable": o.cable, "tension_N": o.tension_n,
            "wind_m_s": o.wind_m_s, "ti": o.ti, "seed": o.seed, "rpm": o.rpm, "pitch_deg": loads.pitch_deg,
            "aero": o.aero,
            **res.stats(), "loads_wall_s": info.get("loads_wall_s", 0.0),
@@ -69,8 +70,8 @@ def run(args) -> tuple[int, dict]:
                    stop_hits=res.meta.get("stop_hits"), initial_tension_N=res.meta.get("initial_tension_N"))
     out["sign_convention"] = SIGN_CONVENTION
     if case.loads is not None:
-        from reduced_model.static_split import static_in_plane_split
-        out["static_in_plane_split_m"] = static_in_plane_split(case)
+        from reduced_model.variants import reduced_variant
+        out["static_in_plane_split_m"] = reduced_variant(args.reduced).static_in_plane_split(case)
     if res.failed:
         out["failed_at_s"] = float(res.t[-1]) if res.t.size else 0.0
     if "stroke_aware" in info:
@@ -95,5 +96,5 @@ def show(out) -> None:
           "(in-plane + toward the leading edge, out-of-plane + downwind)")
     sp = out.get("static_in_plane_split_m")
     if sp:
-        print(f"  static in-plane tip under the mean loads (reduced model): tangential load {sp['tangential_m']:+.3f} m, "
+        print(f"  static in-plane tip under the mean loads ({out.get('reduced') or 'paper'} reduced model): tangential load {sp['tangential_m']:+.3f} m, "
               f"flap-edge coupling {sp['coupling_m']:+.3f} m, total {sp['total_m']:+.3f} m")

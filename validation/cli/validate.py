@@ -22,6 +22,7 @@ def add_parser(sub) -> None:
     p = sub.add_parser("validate", help="cross-check the reduced model against the multibody model")
     options.add_turbine(p)
     options.add_json(p)
+    options.add_reduced(p)
     p.add_argument("--quick", action="store_true",
                    help="60 s runs of none / tmd / ccatmd200, one-way and two-way, and the two steady OpenFAST cases "
                         "(about 2.5 minutes on two cores)")
@@ -74,7 +75,8 @@ def run(args) -> tuple[int, dict]:
     plan = ValidationPlan.quick() if args.quick else ValidationPlan()
     if args.duration is not None:
         plan = replace(plan, duration_s=check_range("--duration", args.duration, 10.0, 3600.0, "s"))
-    plan = replace(plan, seed=options.seed(args), rpm=options.rotor_speed(args), shear_exponent=options.shear(args))
+    plan = replace(plan, seed=options.seed(args), rpm=options.rotor_speed(args), shear_exponent=options.shear(args),
+                   reduced=args.reduced)
     if args.openfast:
         from openfast_model.runner import find_openfast
         plan = replace(plan, openfast_executable=str(find_openfast(args.openfast)))
@@ -86,6 +88,7 @@ def run(args) -> tuple[int, dict]:
                        run_store=out_dir / "runs", resume=args.resume)
     rrd = write_validation_outputs(v, out_dir, plan.seed)
     options.finish_run_store(args, out_dir)
+    from validation.checks.improved_gaps import gap_rows
     result = {"passed": v["passed"], "checks": [c.as_dict() for c in v["checks"]],
               "n_checks": len(v["checks"]), "n_failed": sum(not (c.passed or c.indicative) for c in v["checks"]),
               "n_indicative": sum(c.indicative for c in v["checks"]), "calibrations": v["calibrations"],
@@ -94,7 +97,8 @@ def run(args) -> tuple[int, dict]:
               "frequencies": v["frequencies"], "campbell": v["campbell"], "quick": bool(args.quick),
               "plan": v["plan"], "seed": plan.seed, "n_elements": v["n_elements"], "wall_s": v["wall_s"],
               "multibody_sections": v.get("multibody_sections"), "reduced_blade": v.get("reduced_blade"),
-              "openfast": v.get("openfast_metrics", {}),
+              "openfast": v.get("openfast_metrics", {}), "reduced": plan.reduced,
+              "gaps_against_the_paper_model": gap_rows(v),
               "report": str(out_dir / "report.md"), "rrd": str(rrd), "parquet": str(rrd.with_suffix(".parquet"))}
     if v.get("openfast_runs"):
         result["parquet_openfast"] = str(rrd.with_name(rrd.stem + "_openfast.parquet"))

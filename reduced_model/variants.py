@@ -1,0 +1,86 @@
+"""The two reduced models behind one interface: 'paper' (the 12-DOF model of Fitzgerald & Basu
+2014, the default, for reproduction) and 'improved' (four coupled modes a blade from its
+sections, reduced_model/improved/). Both take a Case and report in the paper's twelve DOFs, so
+whoever runs "the reduced model" (validation, the CLI) names the variant and nothing else.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from turbine.case import Case
+from turbine.errors import ModelInputError
+
+__all__ = ["REDUCED_MODELS", "ReducedVariant", "reduced_variant"]
+
+REDUCED_MODELS = ("paper", "improved")
+
+
+@dataclass(frozen=True)
+class ReducedVariant:
+    name: str = "paper"
+
+    def simulate(self, case: Case, q0=None, v0=None):
+        if self.name == "improved":
+            from .improved.model import simulate
+        else:
+            from .model import simulate
+        return simulate(case, q0=q0, v0=v0)
+
+    def natural_frequencies(self, case: Case) -> dict:
+        """First blade and tower frequencies [Hz] (undamped) at the case's speed."""
+        if self.name == "improved":
+            from .improved.modal import natural_frequencies
+            from .improved.model import system_for
+        else:
+            from .modal import natural_frequencies
+            from .model import system_for
+        return natural_frequencies(system_for(case))
+
+    def multiblade_frequencies(self, case: Case) -> dict:
+        if self.name == "improved":
+            from .improved.modal import multiblade_frequencies
+            from .improved.model import system_for
+        else:
+            from .modal import multiblade_frequencies
+            from .model import system_for
+        return multiblade_frequencies(system_for(case))
+
+    def damped_modes(self, case: Case, two_way: bool) -> dict:
+        """The first blade modes of each multi-blade kind with their damping ratios: structural, plus
+        the two-way aerodynamic damping at the loads' mean winds when two_way."""
+        if self.name == "improved":
+            from .improved.aero import aero_tables
+            from .improved.modal import damped_multiblade_modes
+            from .improved.model import system_for
+            s = system_for(case)
+            if not two_way:
+                return damped_multiblade_modes(s)
+            from .improved.aero import aero_damping
+            tabs = aero_tables(s, case.loads.derivatives, np.asarray(case.loads.distributed["wind"]))
+            wind = np.ascontiguousarray(np.repeat(tabs[0].mean(axis=(0, 1))[None, None], 3, axis=1))
+
+            def at_mean_wind(t):
+                C = np.zeros((s.n, s.n))
+                aero_damping(wind, 0, *tabs[1:6], np.cos(s.azimuths(t)), C)
+                return C
+            return damped_multiblade_modes(s, at_mean_wind)
+        from .modal import damped_multiblade_modes
+        from .model import system_for
+        from .stability import two_way_damping
+        s = system_for(case)
+        return damped_multiblade_modes(s, two_way_damping(case, s) if two_way else None)
+
+    def static_in_plane_split(self, case: Case) -> dict:
+        if self.name == "improved":
+            from .improved.static_split import static_in_plane_split
+        else:
+            from .static_split import static_in_plane_split
+        return static_in_plane_split(case)
+
+
+def reduced_variant(name: str) -> ReducedVariant:
+    if name not in REDUCED_MODELS:
+        raise ModelInputError(f"--reduced = {name!r} is not one of {', '.join(REDUCED_MODELS)}")
+    return ReducedVariant(name)
