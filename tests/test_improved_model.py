@@ -170,3 +170,41 @@ def test_basis_rejects_an_impossible_size(nrel):
     from turbine.errors import ModelInputError
     with pytest.raises(ModelInputError, match="n_modes"):
         coupled_basis(nrel.sections, 0.005, 0.005, 0)
+
+
+@pytest.mark.parametrize("ga", [1e12, 5e8, 1e8])
+def test_shear_modes_of_a_uniform_cantilever(ga):
+    """turbine/shear_modes.py on a uniform cantilever: rigid in shear it gives the Euler-Bernoulli
+    closed form (1.8751^2 sqrt(EI / (mu L^4))); flexible in shear it lies above Dunkerley's lower
+    bound 1/w^2 = 1/w_bending^2 + 1/w_shear^2 (w_shear = pi/2 sqrt(GA / (mu L^2))) and within 0.1 %
+    of it while the shear lowers the frequency by under 1 %."""
+    from turbine.sections import BladeSections
+    from turbine.shear_modes import shear_fe_modes
+    L, mu, EI = 60.0, 300.0, 1e9
+    x = np.linspace(0, L, 2001)
+    one = np.ones_like(x)
+    sec = BladeSections(x, mu * one, EI * one, 4 * EI * one, 0 * one, 0 * one, 1.5, ga_edge=ga * one, ga_flap=ga * one)
+    f = shear_fe_modes(sec, 2).frequencies_hz[0] * 2 * np.pi
+    wb = 1.875104**2 * np.sqrt(EI / (mu * L**4))
+    ws = np.pi / 2 * np.sqrt(ga / (mu * L**2))
+    wd = 1 / np.sqrt(1 / wb**2 + 1 / ws**2)
+    assert f <= wb * (1 + 1e-4)
+    assert f >= wd * (1 - 1e-6)
+    assert f / wd - 1 < 1e-3
+    if ga >= 1e12:
+        assert abs(f / wb - 1) < 1e-4
+
+
+def test_a_beamdyn_blade_gets_its_shear():
+    """The IEA 15 MW's BeamDyn blade: the coupled basis takes the deck's shear stiffness, which lowers
+    the first flap and edge frequencies against the same sections rigid in shear (Euler-Bernoulli)."""
+    from turbine.blade_modes import blade_fe_modes
+    from turbine.definition import packaged_turbines
+    path = packaged_turbines()["iea15mw"]
+    bd = next(path.rglob("*_BeamDyn.dat"))
+    tb = load_turbine("iea15mw", beamdyn=str(bd))
+    bs = coupled_basis(tb.sections, 0.005, 0.005)
+    eb = blade_fe_modes(tb.sections, n_modes=4)[0]
+    assert tb.sections.ga_edge is not None
+    assert np.all(bs.frequencies_hz[:2] < eb[:2] * 0.995)
+    assert np.allclose(np.sqrt(np.diag(bs.bending) / np.diag(bs.mass)) / (2 * np.pi), bs.frequencies_hz, rtol=2e-3)

@@ -18,6 +18,7 @@ from turbine.blade_modes import HermiteModeShape, blade_fe_modes
 from turbine.errors import ModelInputError
 from turbine.frames import chord_axis, flap_axis
 from turbine.sections import BladeSections
+from turbine.shear_modes import shear_fe_modes
 
 __all__ = ["CoupledBasis", "coupled_basis", "DEFAULT_N_MODES"]
 
@@ -100,17 +101,66 @@ def _mode_shapes(sec: BladeSections, n: int):
     return f, tuple(shapes_in), tuple(shapes_out), tuple(dominant)
 
 
+def _shear_basis(sec: BladeSections, damping_ratio_in: float, damping_ratio_out: float, n: int) -> CoupledBasis:
+    """As coupled_basis, with the sections' shear flexibility (turbine/shear_modes.py): the modes'
+    strain energy (bending and shear) and bending parts come from the FE itself, the centrifugal and
+    gravity terms from its element slopes; mass and the loads' weights as without shear."""
+    fe = shear_fe_modes(sec, n)
+    x, le = fe.nodes_m, np.diff(fe.nodes_m)
+    shapes_in, shapes_out, dominant, scale = [], [], [], []
+    for k in range(n):
+        u, sl = fe.displacement[k], fe.slope[k]
+        own = "in" if abs(u[0, -1]) >= abs(u[1, -1]) else "out"
+        sc = u[0, -1] if own == "in" else u[1, -1]
+        nodal = np.concatenate([sl[:, :1], 0.5 * (sl[:, 1:] + sl[:, :-1]), sl[:, -1:]], axis=1) / sc
+        name = f"coupled mode {k + 1} of the sections ({fe.frequencies_hz[k]:.4f} Hz, FE with shear, {own}-plane dominated)"
+        shapes_in.append(HermiteModeShape(tuple(x), tuple(u[0] / sc), tuple(nodal[0]), sec.length_m, name))
+        shapes_out.append(HermiteModeShape(tuple(x), tuple(u[1] / sc), tuple(nodal[1]), sec.length_m, name))
+        dominant.append(own)
+        scale.append(sc)
+    if "in" not in dominant or "out" not in dominant:
+        raise ModelInputError(f"blade sections: the first {n} coupled modes need one of each direction")
+    inv = 1.0 / np.outer(scale, scale)
+    xm = 0.5 * (x[1:] + x[:-1])
+    mu = sec.mass_per_length
+    n_hat = np.interp(xm, sec.x_m, sec.outboard_integral(mu * (sec.hub_radius_m + sec.x_m)))
+    s_hat = np.interp(xm, sec.x_m, sec.outboard_integral(mu))
+    sl = fe.slope / np.asarray(scale)[:, None, None]
+    geo = lambda w: np.einsum("e,kde,lde->kl", w * le, sl, sl)
+    w_edge = 2 * np.pi * fe.frequencies_hz[dominant.index("in")]
+    w_flap = 2 * np.pi * fe.frequencies_hz[dominant.index("out")]
+    damping = (2 * damping_ratio_in / w_edge * fe.bending_edge + 2 * damping_ratio_out / w_flap * fe.bending_flap) * inv
+    return _with_integrals(sec, fe.frequencies_hz, tuple(dominant), tuple(shapes_in), tuple(shapes_out),
+                           bending=0.5 * (fe.stiffness + fe.stiffness.T) * inv, centrifugal=geo(n_hat),
+                           gravity=geo(s_hat), damping=0.5 * (damping + damping.T))
+
+
+def _with_integrals(sec, f, dominant, s_in, s_out, **stiffness) -> CoupledBasis:
+    """The basis with its mass integrals over the sections and the given stiffness-like matrices."""
+    x, mu = sec.x_m, sec.mass_per_length
+    a = np.array([s(x) for s in s_in])
+    b = np.array([s(x) for s in s_out])
+    gram = lambda w, u, v: np.trapezoid(w * u[:, None] * v[None], x, axis=-1)
+    return CoupledBasis(
+        n_modes=len(s_in), frequencies_hz=f, dominant=dominant, shapes_in=s_in, shapes_out=s_out,
+        mass=gram(mu, a, a) + gram(mu, b, b), in_plane_mass=gram(mu, a, a),
+        first_in=np.trapezoid(mu * a, x, axis=-1), first_out=np.trapezoid(mu * b, x, axis=-1),
+        m0=float(np.trapezoid(mu, x)), first_moment_axis=float(np.trapezoid(mu * (sec.hub_radius_m + x), x)),
+        length_m=sec.length_m, hub_radius_m=sec.hub_radius_m, **stiffness)
+
+
 def coupled_basis(sec: BladeSections, damping_ratio_in: float, damping_ratio_out: float,
                   n_modes: int = DEFAULT_N_MODES) -> CoupledBasis:
-    """The first n_modes coupled modes of the sections and their integrals (see CoupledBasis)."""
+    """The first n_modes coupled modes of the sections and their integrals (see CoupledBasis); with
+    the sections' shear flexibility where they carry it (a BeamDyn deck's GA)."""
     if not 1 <= int(n_modes) <= 8:
         raise ModelInputError(f"n_modes = {n_modes} is outside 1..8")
+    if sec.ga_edge is not None and sec.ga_flap is not None:
+        return _shear_basis(sec, damping_ratio_in, damping_ratio_out, int(n_modes))
     f, s_in, s_out, dominant = _mode_shapes(sec, int(n_modes))
     if "in" not in dominant or "out" not in dominant:
         raise ModelInputError(f"blade sections: the first {n_modes} coupled modes need one of each direction")
     x, mu = sec.x_m, sec.mass_per_length
-    a = np.array([s(x) for s in s_in])
-    b = np.array([s(x) for s in s_out])
     da = np.array([s.slope(x) for s in s_in])
     db = np.array([s.slope(x) for s in s_out])
     ca = np.array([s.curvature(x) for s in s_in])
@@ -132,11 +182,6 @@ def coupled_basis(sec: BladeSections, damping_ratio_in: float, damping_ratio_out
                + 2 * damping_ratio_out / w_flap * gram(ei_flap, k_flap, k_flap))
     bending = (gram(sec.ei_in, ca, ca) + gram(sec.ei_inout, ca, cb) + gram(sec.ei_inout, cb, ca)
                + gram(sec.ei_out, cb, cb))
-    return CoupledBasis(
-        n_modes=int(n_modes), frequencies_hz=f, dominant=dominant, shapes_in=s_in, shapes_out=s_out,
-        mass=gram(mu, a, a) + gram(mu, b, b), in_plane_mass=gram(mu, a, a),
-        first_in=np.trapezoid(mu * a, x, axis=-1), first_out=np.trapezoid(mu * b, x, axis=-1),
-        bending=0.5 * (bending + bending.T), centrifugal=gram(n_hat, da, da) + gram(n_hat, db, db),
-        gravity=gram(s_hat, da, da) + gram(s_hat, db, db), damping=0.5 * (damping + damping.T),
-        m0=float(np.trapezoid(mu, x)), first_moment_axis=float(np.trapezoid(mu * (sec.hub_radius_m + x), x)),
-        length_m=sec.length_m, hub_radius_m=sec.hub_radius_m)
+    return _with_integrals(sec, f, dominant, s_in, s_out, bending=0.5 * (bending + bending.T),
+                           centrifugal=gram(n_hat, da, da) + gram(n_hat, db, db),
+                           gravity=gram(s_hat, da, da) + gram(s_hat, db, db), damping=0.5 * (damping + damping.T))
