@@ -67,6 +67,8 @@ def test_matrices_equal_their_symbolic_derivation(nrel, rpm, t):
                      dp["r0"]: bs.hub_radius_m + bd.location_m})
         vals.update({dp["a0"][k]: a0[k] for k in range(n)})
         vals.update({dp["b0"][k]: b0[k] for k in range(n)})
+        G0 = bs.inner_slope_matrix(bd.location_m)
+        vals.update({dp["inner"][k, m]: G0[k, m] for k in range(n) for m in range(n)})
     vals.update(_integrals(nrel, bs, sy["integrals"], None))
     vals[d["t"]] = t
     M, C, K = s.mck(t)

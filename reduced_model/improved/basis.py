@@ -76,6 +76,10 @@ class CoupledBasis:
         db = np.array([s.slope(x) for s in self.shapes_out])
         return np.trapezoid(da[:, None] * da[None] + db[:, None] * db[None], x, axis=-1)
 
+    def inner_slope_matrix(self, x0: float) -> np.ndarray:
+        """int_0^{x0} (a' a'^T + b' b'^T) dx [1/m]: where a point mass at x0 tensions the blade."""
+        return self.outer_slope_matrix(0.0) - self.outer_slope_matrix(x0)
+
     def station_weights(self, span_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(W_in, W_out) (n_station, n): sum_s W[s, k] p_s = int p(x) a_k(x) dx for loads p linear
         between the stations (as the paper's model's, turbine/loads.py)."""

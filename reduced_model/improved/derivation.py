@@ -32,6 +32,7 @@ def derive(n: int, with_dampers: bool = True):
     Cb = sp.Matrix(n, n, lambda i, j: sp.Symbol(f"Cb_{min(i, j)}{max(i, j)}", real=True))
     dampers = [dict(m=sp.Symbol(f"mbd{i}", real=True), k=sp.Symbol(f"kbd{i}", real=True),
                     c=sp.Symbol(f"cbd{i}", real=True), r0=sp.Symbol(f"r0{i}", real=True),
+                    inner=sp.Matrix(n, n, lambda a_, b_: sp.Symbol(f"G{i}_{min(a_, b_)}{max(a_, b_)}", real=True)),
                     a0=sp.symbols(f"a0{i}_0:{n}", real=True), b0=sp.symbols(f"b0{i}_0:{n}", real=True))
                for i in range(3)]
     names = [f"eta{i}_{k}" for i in range(3) for k in range(n)] + ["d1", "d2", "d3", "qn", "dn", "qno"]
@@ -74,6 +75,8 @@ def derive(n: int, with_dampers: bool = True):
             vd = rd.diff(t)
             T += sp.Rational(1, 2) * dp["m"] * vd.dot(vd)
             V += dp["m"] * g * rd.dot(Z) + sp.Rational(1, 2) * dp["k"] * d[i] ** 2
+            # the damper's axial force m (Omega^2 r0 - g cos Psi) on the blade inboard of x0
+            V += sp.Rational(1, 2) * dp["m"] * (om**2 * dp["r0"] - g * sp.cos(psi)) * (e.T * dp["inner"] * e)[0]
             R += sp.Rational(1, 2) * dp["c"] * sp.diff(d[i], t) ** 2
     qnd, qnod, dnd = sp.diff(qn, t), sp.diff(qno, t), sp.diff(dn, t)
     T += sp.Rational(1, 2) * Mn * (qnd**2 + qnod**2)

@@ -2,7 +2,9 @@
 
 The same energies as the paper's model (docs/improved_model.md, checked against the symbolic
 derivation in reduced_model/improved/derivation.py), with each blade's displacement a sum over
-its coupled modes (basis.py). Coordinates, n modes a blade:
+its coupled modes (basis.py), and one term the paper's model lacks: the blade dampers' centrifugal
+pull tensions the blade inboard of them (without it the reduced models' flap response under a TMD
+rises 36 % in the 0.6-0.78 Hz band where the multibody's does not). Coordinates, n modes a blade:
 
     [eta_1 (n), eta_2 (n), eta_3 (n), d1, d2, d3, qn_in, dn_in, qn_out]
 
@@ -148,6 +150,12 @@ def improved_system(turbine, devices, rpm: float, gravity: bool = True, damper_g
             X0["M"][d, I] += m * a0
             X0["M"][d, d] += m
             X0["K"][ix] += -om**2 * m * np.outer(a0, a0)
+            # its centrifugal pull (and weight) reaches the hub through the blade inboard of x0: an axial
+            # force m (Omega^2 r0 - g cos Psi) there, the same stiffening as the blade's own (Eq. 4-5);
+            # the paper's model leaves it out
+            inner = bs.inner_slope_matrix(bd.location_m)
+            X0["K"][ix] += om**2 * m * (bs.hub_radius_m + bd.location_m) * inner
+            Xc["K"][i][ix] += -(1.0 if damper_gravity else 0.0) * g * m * inner
             X0["K"][I, d] += -om**2 * m * a0
             X0["K"][d, I] += -om**2 * m * a0
             X0["K"][d, d] += bd.stiffness_n_m - om**2 * m
