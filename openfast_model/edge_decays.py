@@ -17,9 +17,13 @@ from turbine.errors import ModelInputError
 
 from .reference import load_linearization, reference_data_dir
 
-__all__ = ["EDGE_DECAY_FILE", "load_edge_decays", "damping_at_zero_pitch", "frozen_edge_damping"]
+__all__ = ["EDGE_DECAY_FILE", "BEAMDYN_LINEARIZATION_FILE", "load_edge_decays", "damping_at_zero_pitch",
+           "frozen_edge_damping", "load_beamdyn_linearization"]
 
 EDGE_DECAY_FILE = "edge_decays.json"
+BEAMDYN_LINEARIZATION_FILE = "beamdyn_linearization.json"
+"""OpenFAST's linearization with BeamDyn blades on the same case (scripts/openfast_beamdyn_linearization.py):
+the frozen induction measured directly, its BeamDyn Jacobians taken to the turning frame first."""
 
 
 def load_edge_decays(folder: Path | None = None) -> dict:
@@ -28,6 +32,15 @@ def load_edge_decays(folder: Path | None = None) -> dict:
     path = (Path(folder) if folder else reference_data_dir()) / EDGE_DECAY_FILE
     if not path.is_file():
         raise ModelInputError(f"no OpenFAST edge decays in {path.parent}")
+    return json.loads(path.read_text())
+
+
+def load_beamdyn_linearization(folder: Path | None = None) -> dict:
+    """{'runs': {'frozen'|'quasi-steady'|'none': {'corrected'|'as_written': {'edge': {frequency_hz,
+    damping_ratio, ...}, 'tower_modes_hz', 'spread', 'azimuths'}}}, 'case', 'made_by', ...}."""
+    path = (Path(folder) if folder else reference_data_dir()) / BEAMDYN_LINEARIZATION_FILE
+    if not path.is_file():
+        raise ModelInputError(f"no OpenFAST BeamDyn linearization in {path.parent}")
     return json.loads(path.read_text())
 
 

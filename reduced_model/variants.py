@@ -12,14 +12,25 @@ import numpy as np
 from turbine.case import Case
 from turbine.errors import ModelInputError
 
-__all__ = ["REDUCED_MODELS", "ReducedVariant", "reduced_variant"]
+__all__ = ["REDUCED_MODELS", "VALIDATION_CABLES", "ReducedVariant", "reduced_variant"]
 
 REDUCED_MODELS = ("paper", "improved")
+
+
+VALIDATION_CABLES = {"paper": "consistent", "improved": "consistent_compressed_tilt"}
+"""The cable model each variant is validated with: the paper's model with the consistent cable
+(a geometric spring between damper and tip, docs/model.md §5), the improved one with the complete
+second-order cable (also the outer blade's compression and the damper's guide turning with the
+blade: without them its CCATMD flap std is 11 % under the multibody's, with them within 1 %)."""
 
 
 @dataclass(frozen=True)
 class ReducedVariant:
     name: str = "paper"
+
+    @property
+    def validation_cable(self) -> str:
+        return VALIDATION_CABLES[self.name]
 
     def simulate(self, case: Case, q0=None, v0=None):
         if self.name == "improved":
@@ -71,6 +82,32 @@ class ReducedVariant:
         from .stability import two_way_damping
         s = system_for(case)
         return damped_multiblade_modes(s, two_way_damping(case, s) if two_way else None)
+
+    def floquet_stability(self, case: Case) -> dict:
+        """Floquet stability over one rotor period, the cables linearized about rest."""
+        if self.name == "improved":
+            from .improved.stability import floquet_stability
+        else:
+            from .stability import floquet_stability
+        return floquet_stability(case, include_cable=True)
+
+    def matrices(self, case: Case, t: float) -> dict:
+        """{'dofs', 'M', 'C', 'K', 'forcing_N'[, 'K_cable']} at time t on the model's own coordinates."""
+        if self.name == "improved":
+            from .improved.model import _cable_tangent, system_for
+            s = system_for(case)
+            M, C, K = s.mck(t)
+            out = dict(dofs=list(s.names), M=M, C=C, K=K, forcing_N=s.forcing(t))
+            if case.devices.has_cables:
+                out["K_cable"] = -_cable_tangent(s)
+            return out
+        from .model import system_for
+        s = system_for(case)
+        M, C, K = s.mck(t)
+        out = dict(dofs=list(s.dof_names), M=M, C=C, K=K, forcing_N=s.forcing(t))
+        if case.devices.has_cables:
+            out["K_cable"] = s.cable_stiffness()
+        return out
 
     def static_in_plane_split(self, case: Case) -> dict:
         if self.name == "improved":

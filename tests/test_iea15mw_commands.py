@@ -49,12 +49,13 @@ def test_cli_runs_on_the_iea15mw(capsys, tmp_path):
 
 
 @pytest.mark.slow
-def test_the_iea15mw_quick_validation_keeps_its_pinned_verdict(capsys, tmp_path):
-    """validate --quick on 20 s records (15 multibody runs: the slow tier)."""
+@pytest.mark.parametrize("reduced", ["paper", "improved"])
+def test_the_iea15mw_quick_validation_keeps_its_pinned_verdict(capsys, tmp_path, reduced):
+    """validate --quick on 20 s records (15 multibody runs: the slow tier), with either reduced model."""
     import json
     from validation.cli import main
     code = main(["validate", "--turbine", "iea15mw", "--quick", "--duration", "20", "--out", str(tmp_path / "v"),
-                 "--quiet", "--json"])
+                 "--quiet", "--json", "--reduced", reduced])
     v = json.loads(capsys.readouterr().out)
     assert code in (0, 1) and (tmp_path / "v" / "report.md").is_file()
     assert not any(c["name"].startswith("frequency.reduced.parked.blade") for c in v["checks"])   # no paper Table 1
@@ -64,7 +65,7 @@ def test_the_iea15mw_quick_validation_keeps_its_pinned_verdict(capsys, tmp_path)
     # verdict fails here and has to be looked at
     from validation.known_failures import KNOWN_FAILURES
     failing = {c["name"] for c in v["checks"] if not (c["passed"] or c["indicative"])}
-    assert failing == set(KNOWN_FAILURES["iea15mw-quick"])
+    assert failing == set(KNOWN_FAILURES["iea15mw-quick" + ("" if reduced == "paper" else "-improved")])
 
 def test_paper_refuses_another_turbine(capsys):
     from validation.cli import main

@@ -210,3 +210,23 @@ def test_a_beamdyn_blade_gets_its_shear():
     assert tb.sections.ga_edge is not None
     assert np.all(bs.frequencies_hz[:2] < eb[:2] * 0.995)
     assert np.allclose(np.sqrt(np.diag(bs.bending) / np.diag(bs.mass)) / (2 * np.pi), bs.frequencies_hz, rtol=2e-3)
+
+
+def test_two_way_free_decay_matches_the_linearized_damping(nrel):
+    """Two-way aerodynamics, 12 m/s steady, no gravity: the improved model's collective edge and flap
+    free decays (integrator) give the damping of its own linearization (multi-blade eigenvalues of
+    the structural plus aerodynamic damping) within 2 %."""
+    from validation.damping import decay_damping, predicted_damping, steady_case
+    case = steady_case(nrel, 12.0, 12.1, "two-way")
+    pred = predicted_damping(case, "improved")
+    got = decay_damping("reduced", case, pred, reduced="improved")
+    for mode in ("edge", "flap"):
+        assert abs(got[mode]["damping_ratio"] / pred[mode]["damping_ratio"] - 1) < 0.02, (mode, got, pred)
+    assert pred["edge"]["damping_ratio"] > pred["edge"]["structural_damping_ratio"] + 0.005
+
+
+def test_unknown_reduced_model_is_refused():
+    from reduced_model.variants import reduced_variant
+    from turbine.errors import ModelInputError
+    with pytest.raises(ModelInputError, match="--reduced"):
+        reduced_variant("exact")

@@ -241,3 +241,29 @@ def test_an_interrupted_validation_resumes_from_its_kept_runs(nrel, tmp_path, mo
     as_numbers = lambda v: [(c.name, c.value, c.reference, c.passed) for c in v["checks"]]
     assert as_numbers(resumed) == as_numbers(reference)
     assert [f.get("value") for f in resumed["findings"]] == [f.get("value") for f in reference["findings"]]
+
+
+def test_validate_the_improved_model_beside_the_paper_one(tmp_path, capsys, monkeypatch):
+    """`validate --reduced improved`: the improved model in the reduced model's place, its rotating
+    in-plane modes within 1 % of the multibody's (the paper's model's fail), and the report's table
+    setting the paper's model beside it."""
+    from dataclasses import replace
+
+    import validation.cli.options as options
+    monkeypatch.setattr(ValidationPlan, "quick", classmethod(lambda cls: TINY))
+    full_options = options.multibody_options
+    monkeypatch.setattr(options, "multibody_options",
+                        lambda args, progress=False: replace(full_options(args, progress), spin_up_s=4.0, settle_s=4.0))
+    out = tmp_path / "val"
+    code = main(["validate", "--quick", "--reduced", "improved", "--workers", "1", "--out", str(out), "--json",
+                 "--quiet"])
+    d = json.loads(capsys.readouterr().out)
+    assert code == (0 if d["passed"] else 1) and d["reduced"] == "improved"
+    by = {c["name"]: c for c in d["checks"]}
+    for mode in ("collective", "backward_whirl", "forward_whirl"):
+        assert by[f"frequency.models_agree.rotating.blade_in_plane.{mode}"]["passed"]
+    rows = {r["quantity"]: r for r in d["gaps_against_the_paper_model"]}
+    col = rows["in-plane collective at 12.1 rpm [Hz]"]
+    assert abs(col["improved_gap_pct"]) < abs(col["paper_gap_pct"])
+    report = (out / "report.md").read_text()
+    assert "improved reduced model" in report and "What the improved reduced model closes" in report

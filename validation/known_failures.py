@@ -131,6 +131,54 @@ KNOWN_FAILURES = {
     },
 }
 
+# --- the improved reduced model (`--reduced improved`, docs/improved_model.md), measured 2026-12-24 -----
+_IMPROVED_STIFFENING = ("edgewise stiffening 0.92 vs 0.71 %: the improved model's blade alone stiffens 0.80 %, the "
+                        "independent beam FE's to 0.01 %, its multi-blade modes match the multibody's within 0.41 %; "
+                        "the check's group mean counts the nacelle-coupled cyclic mode as each model defines it "
+                        "(Floquet branch, fitted free decay); not separated further")
+_LOADED_EDGE = ("one-way, the multibody's loaded beam (tip 3.9 m downwind) softens its edge mode 0.9 % (1.081 Hz loaded "
+                "against 1.091 Hz undeformed, docs/openfast.md): its turbulent in-plane peak sits at 1.080 Hz, the "
+                "improved model's, linear about the undeformed blade, at 1.100 Hz, and the 0.48 %-damped resonances "
+                "part (coherence 0.68 in 1.0-1.2 Hz); BeamDyn's loaded beam with stiff shear keeps ElastoDyn's "
+                "frequency within 0.1 %, so the softening is the multibody's, not settled")
+_IMPROVED_STROKE = ("the stroke-aware weights are tuned on the paper's model (consistent cable, seed 1001); with the "
+                    "complete cable the improved model's strokes peak past the limit (100 kN: 0.06 %, 200 kN: 8 %), "
+                    "the multibody's 200 kN one 1.7 %")
+_IMPROVED_OPENFAST_PEAK = ("the improved model's in-plane vibration in this OpenFAST case peaks at 1.1397 Hz, the "
+                           "paper's model's to 0.1 mHz, although its collective edge mode is 0.6 % lower (1.096 "
+                           "against 1.102 Hz): the peak is not set by the edge mode; unresolved")
+
+KNOWN_FAILURES["full-improved"] = {
+    "frequency.stiffening_0_to_12.1rpm.blade_in_plane": _IMPROVED_STIFFENING,
+    "response.none.in_plane_correlation": _LOADED_EDGE,
+    "response.none.in_plane_mode_peak": _LOADED_EDGE,
+    "response.tmd.in_plane_mode_peak": KNOWN_FAILURES["full"]["response.tmd.in_plane_mode_peak"],
+    "stroke.ccatmd100.reduced": _IMPROVED_STROKE,
+    "stroke.ccatmd200.reduced": _IMPROVED_STROKE,
+    "openfast.turbulent_none.reduced.in_plane_edge_peak": _IMPROVED_OPENFAST_PEAK + " (ElastoDyn: 1.114 Hz)",
+    "openfast.beamdyn_turbulent_none.reduced.in_plane_edge_peak": _IMPROVED_OPENFAST_PEAK + " (BeamDyn: 1.070 Hz)",
+    **{k: v for k, v in KNOWN_FAILURES["full"].items() if k in (
+        "stroke.ccatmd200.multibody", "cable.ccatmd100.tension_constancy", "cable.ccatmd200.tension_constancy",
+        "openfast.turbulent_none.multibody.in_plane_edge_peak", "openfast.beamdyn_steady_none.reduced.out_of_plane_1p_phase",
+        "openfast.beamdyn_steady_none.multibody.out_of_plane_1p_phase",
+        "openfast.beamdyn_turbulent_none.reduced.out_of_plane_1p_phase",
+        "openfast.beamdyn_turbulent_none.multibody.out_of_plane_1p_phase", "control.tmd.in_plane_std_reduction",
+        "control.two_way.atmd.in_plane_p2p_reduction", "control.atmd.in_plane_std_reduction",
+        "control.two_way.ccatmd100.in_plane_p2p_reduction", "control.ccatmd100.in_plane_std_reduction",
+        "control.two_way.ccatmd200.in_plane_p2p_reduction", "control.ccatmd200.in_plane_std_reduction",
+        "damping.two_way.multibody.edge") or "ffrf_vs_ge" in k},
+}
+
+KNOWN_FAILURES["quick-improved"] = {
+    "frequency.stiffening_0_to_12.1rpm.blade_in_plane": _IMPROVED_STIFFENING,
+    "damping.two_way.multibody.edge": _EDGE_DAMPING,
+    "frequency.ffrf_vs_ge.parked.blade_out_of_plane": _FFRF_FLAP,
+}
+
+KNOWN_FAILURES["iea15mw-quick-improved"] = {
+    "damping.two_way.multibody.edge": _EDGE_DAMPING_IEA,
+}
+
 KNOWN_CHECK_COUNTS = {"full": 213}
 """How many checks the full plan (600 s, seed 1, NREL 5 MW) evaluates: 113 between our models and
 against the paper and closed forms, 100 against OpenFAST; with KNOWN_FAILURES["full"] the

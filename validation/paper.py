@@ -65,7 +65,7 @@ def case_metrics(s: dict, none: dict, tmd: dict | None, atmd: dict | None) -> di
 def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = True, pitch_deg: float | None = 0.0,
               mb_options=None, verbose: bool = True, multibody_seeds: int = 1, workers: int = 1,
               scheduler: str | None = None, run_store: Path | None = None, resume: bool = False,
-              shear_exponent: float = DEFAULT_SHEAR_EXPONENT) -> dict:
+              shear_exponent: float = DEFAULT_SHEAR_EXPONENT, reduced: str = "paper") -> dict:
     """The paper's cases on `seeds` seeds (reduced model, both cable models) and on the first
     `multibody_seeds` of them in the multibody model (independent runs: in parallel on
     `workers` local processes or on the Dask scheduler at `scheduler`; with a run_store each
@@ -74,8 +74,9 @@ def run_paper(turbine, seeds: int, duration_s: float = 600.0, multibody: bool = 
 
     from validation.parallel import run_jobs
 
-    from reduced_model import simulate as red_sim
+    from reduced_model.variants import reduced_variant
     from turbine.loads import make_loads
+    red_sim = reduced_variant(reduced).simulate      # the paper's model (default) or the improved one
     from validation.runs import RunOptions, build_case
 
     def log(msg):

@@ -80,7 +80,7 @@ def sweep_cases(params: dict, seeds: int, models, base: dict) -> list[dict]:
                     opts[SWEEP_PARAMS[n][0]] = v
                 opts["seed"] = seed
                 specs.append(dict(options=opts, model=model, turbine=base.get("turbine"),
-                                  mode_shapes=base.get("mode_shapes", "paper"),
+                                  mode_shapes=base.get("mode_shapes", "paper"), reduced=base.get("reduced", "paper"),
                                   swept={n: v for n, v in zip(names, combo)}))
     # the uncontrolled baseline of each (wind, ti, seed, rpm, duration, model), on the same loads
     # (shear, time step)
@@ -94,7 +94,7 @@ def sweep_cases(params: dict, seeds: int, models, base: dict) -> list[dict]:
         seen.add(tag)
         bo = {**{k: v for k, v in o.items() if k in b}, "device": "none"}
         specs.append(dict(options=bo, model=s["model"], turbine=s["turbine"], mode_shapes=s["mode_shapes"],
-                          swept={}, baseline=True))
+                          reduced=s["reduced"], swept={}, baseline=True))
     out, keys = [], set()
     for s in specs:
         k = case_key(s)
@@ -115,8 +115,10 @@ def _resolved_options(spec):
 
 def case_key(spec: dict) -> str:
     o = _resolved_options(spec)
+    reduced = spec.get("reduced", "paper")
     h = hashlib.sha256(json.dumps(dict(options=asdict(o), model=spec["model"], turbine=str(spec.get("turbine")),
-                                       shapes=spec.get("mode_shapes"), version=package_version()),
+                                       shapes=spec.get("mode_shapes"), version=package_version(),
+                                       **({"reduced": reduced} if reduced != "paper" else {})),
                                   sort_keys=True, default=str).encode())
     return h.hexdigest()[:20]
 
@@ -131,7 +133,7 @@ def run_case(spec: dict) -> dict:
     from turbine.fatigue import damage_equivalent_load, root_edgewise_moment
     from validation.runs import build_case, run_model
     t0 = time.perf_counter()
-    row = dict(key=spec["key"], model=spec["model"], seed=spec["options"].get("seed"),
+    row = dict(key=spec["key"], model=spec["model"], reduced=spec.get("reduced", "paper"), seed=spec["options"].get("seed"),
                baseline=bool(spec.get("baseline", False)), version=package_version(), host=platform.node(),
                **{f"param_{k}": v for k, v in spec.get("swept", {}).items()})
     try:
@@ -141,7 +143,7 @@ def run_case(spec: dict) -> dict:
                    cable=o.cable, duration_s=o.duration_s)
         tb = load_turbine(spec.get("turbine"), mode_shape_source=spec.get("mode_shapes", "paper"))
         case, _, info = build_case(tb, o)
-        res = run_model(spec["model"], case)
+        res = run_model(spec["model"], case, reduced=spec.get("reduced", "paper"))
         st = res.stats()
         row.update(failed=bool(res.failed), error=res.message if res.failed else "",
                    tip_in_plane_std_m=st["tip_in_plane_m"]["std"], tip_in_plane_p2p_m=st["tip_in_plane_m"]["p2p"],

@@ -58,7 +58,7 @@ def aero_tables(s: ImprovedSystem, table, wind: np.ndarray):
             np.ascontiguousarray(Q), idx, C_bar)
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, fastmath={"contract", "reassoc", "arcp", "nsz"})
 def aero_damping(wind, step, values, wind0, dwind, Q, idx, cos_psi, C):
     """C (n, n) <- the two-way aerodynamic damping at the step's station winds (overwrites)."""
     C[:, :] = 0.0
@@ -66,16 +66,20 @@ def aero_damping(wind, step, values, wind0, dwind, Q, idx, cos_psi, C):
     m = Q.shape[2]
     d = np.zeros((3, n_s, 4))
     lookup(values, wind0, dwind, wind[step], d)
+    Qf = Q.reshape(n_s * 4, m * m)          # contiguous rows: the inner loop runs over a block's entries
+    acc = np.zeros(m * m)
     qn = m - 2
     for i in range(3):
+        acc[:] = 0.0
+        for k in range(n_s):
+            for j in range(4):
+                w = d[i, k, j]
+                row = k * 4 + j
+                for e in range(m * m):
+                    acc[e] += w * Qf[row, e]
         c = cos_psi[i]
         for a in range(m):
             fa = c if a == qn else 1.0
-            ra = idx[i, a]
             for b in range(m):
                 fb = c if b == qn else 1.0
-                acc = 0.0
-                for k in range(n_s):
-                    for j in range(4):
-                        acc += d[i, k, j] * Q[k, j, a, b]
-                C[ra, idx[i, b]] += fa * fb * acc
+                C[idx[i, a], idx[i, b]] += fa * fb * acc[a * m + b]

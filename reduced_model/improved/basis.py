@@ -62,19 +62,28 @@ class CoupledBasis:
     length_m: float
     hub_radius_m: float
 
+    def _memo(self, what: str, x: float, make):
+        key = (id(self), what, float(x))          # a basis is built once per turbine (system.basis_of)
+        if key not in _WEIGHTS:
+            _WEIGHTS[key] = make()
+        return _WEIGHTS[key]
+
     def values(self, x: float) -> tuple[np.ndarray, np.ndarray]:
         """(a(x), b(x)) [-] of every mode at x [m]."""
-        return (np.array([float(s(x)) for s in self.shapes_in]), np.array([float(s(x)) for s in self.shapes_out]))
+        return self._memo("values", x, lambda: (np.array([float(s(x)) for s in self.shapes_in]),
+                                                np.array([float(s(x)) for s in self.shapes_out])))
 
     def in_plane_slopes(self, x: float) -> np.ndarray:
-        return np.array([float(s.slope(x)) for s in self.shapes_in])
+        return self._memo("slopes", x, lambda: np.array([float(s.slope(x)) for s in self.shapes_in]))
 
     def outer_slope_matrix(self, x0: float) -> np.ndarray:
         """int_{x0}^{L} (a' a'^T + b' b'^T) dx [1/m] (the outer blade's shortening, docs/model.md §5)."""
-        x = np.linspace(x0, self.length_m, 4001)
-        da = np.array([s.slope(x) for s in self.shapes_in])
-        db = np.array([s.slope(x) for s in self.shapes_out])
-        return np.trapezoid(da[:, None] * da[None] + db[:, None] * db[None], x, axis=-1)
+        def make():
+            x = np.linspace(x0, self.length_m, 4001)
+            da = np.array([s.slope(x) for s in self.shapes_in])
+            db = np.array([s.slope(x) for s in self.shapes_out])
+            return np.trapezoid(da[:, None] * da[None] + db[:, None] * db[None], x, axis=-1)
+        return self._memo("outer", x0, make)
 
     def inner_slope_matrix(self, x0: float) -> np.ndarray:
         """int_0^{x0} (a' a'^T + b' b'^T) dx [1/m]: where a point mass at x0 tensions the blade."""

@@ -52,8 +52,9 @@ def generalized_forces(case: Case, s: ImprovedSystem, t: np.ndarray) -> np.ndarr
         w_in, w_out = s.basis.station_weights(span)
         pT, pN = _distributed_on_grid(case.loads, "pT", t), _distributed_on_grid(case.loads, "pN", t)
         nb = s.basis.n_modes
-        for i in range(3):
-            F[:, i * nb:(i + 1) * nb] = pT[:, i] @ w_in + pN[:, i] @ w_out
+        ns = span.size
+        blades = pT.reshape(-1, ns) @ w_in + pN.reshape(-1, ns) @ w_out        # (n_t * 3, n)
+        F[:, :3 * nb] = blades.reshape(t.size, 3 * nb)
     for name, v in values.items():
         if name in ("qn_in", "qn_out", "dn_in", "d1", "d2", "d3"):
             if name in s.names:

@@ -41,7 +41,8 @@ def cable_family(label: str, tension_n: float, runs: dict, metrics: dict, plan) 
                                  f"T_cab at t = 0"})
     # which reduced cable model does the multibody follow?
     err = {}
-    for name, r in (("paper", rp), ("consistent", red)):
+    own = red.params.get("cable", "consistent")      # the reduced model's own cable (reduced_model/variants.py)
+    for name, r in (("paper", rp), (own, red)):
         m = response_metrics(r, plan.rpm, bands=plan.bands)["in_plane"]
         err[name] = {"std_error": abs(m["std"] / Mm["in_plane"]["std"] - 1),
                      "correlation": correlation(r.dof("q1_in"), mb.dof("q1_in")), "p2p": m["p2p"]}
@@ -49,9 +50,9 @@ def cable_family(label: str, tension_n: float, runs: dict, metrics: dict, plan) 
     findings.append({"name": f"cable.{label}.which_reduced_cable_model", "value": closer,
                      "detail": err, "text": f"the multibody CCATMD ({T / 1e3:.0f} kN) in-plane response is "
                      f"closer to the reduced model with the {closer} cable forces (std error paper "
-                     f"{100 * err['paper']['std_error']:.1f} %, consistent {100 * err['consistent']['std_error']:.1f} %; "
-                     f"correlation paper {err['paper']['correlation']:.3f}, consistent "
-                     f"{err['consistent']['correlation']:.3f})"})
+                     f"{100 * err['paper']['std_error']:.1f} %, {own} {100 * err[own]['std_error']:.1f} %; "
+                     f"correlation paper {err['paper']['correlation']:.3f}, {own} "
+                     f"{err[own]['correlation']:.3f})"})
     if "multibody_constant_tension" in runs and not runs["multibody_constant_tension"].failed:
         mc = metrics["multibody_constant_tension"]
         findings.append({"name": f"cable.{label}.elasticity", "value": mc["in_plane"]["std"] / Mm["in_plane"]["std"] - 1,

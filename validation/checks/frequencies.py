@@ -109,16 +109,21 @@ def campbell_table(turbine, plan, mb_out: dict) -> dict:
 
 
 def frequency_gap_finding(freqs: dict, rpm: float, zeta: float = NREL_BLADE_DAMPING_RATIO,
-                          shape: str = "paper Eq. 49") -> dict:
+                          shape: str = "paper Eq. 49", reduced: str = "paper") -> dict:
     """What the rotating in-plane frequency gap means, written from its sign and size (zeta: the
-    blade's structural damping ratio, the deck's; shape: the reduced model's in-plane shape)."""
+    blade's structural damping ratio, the deck's; shape: the reduced model's in-plane shape;
+    reduced: which reduced model)."""
     fr, fm = freqs["reduced"]["rotating"]["blade_in_plane_hz"], freqs["multibody"]["rotating"]["blade_in_plane_hz"]
     bw = 2 * zeta * fm
     gap = fr - fm
-    side = (f"higher: its assumed in-plane shape ({shape}) constrains the beam, a Rayleigh-Ritz "
-            "stiffening of that shape (the sections' own first mode halves the gap; the multibody's "
-            "default elements sit about 0.2 % below the converged beam, docs/improved_model.md)"
-            if gap > 0 else "lower than the beam's")
+    if reduced == "improved":
+        why = ("higher: its blade alone is the beam FE's (four coupled modes, tests/test_improved_model.py); the "
+               "multibody's default elements sit about 0.2 % below the converged beam (docs/improved_model.md)")
+    else:
+        why = (f"higher: its assumed in-plane shape ({shape}) constrains the beam, a Rayleigh-Ritz "
+               "stiffening of that shape (the sections' own first mode halves the gap; the multibody's "
+               "default elements sit about 0.2 % below the converged beam, docs/improved_model.md)")
+    side = why if gap > 0 else "lower than the beam's"
     if abs(gap) > bw:
         effect = (f"larger than the half-power bandwidth {1e3 * bw:.1f} mHz at the structural damping ratio "
                   f"{100 * zeta:.3f} %, so lightly damped resonant responses of the two models drift "

@@ -30,21 +30,24 @@ def mean_checks(prefix: str, Mr: dict, Mm: dict) -> list[Check]:
     return checks
 
 
-def static_split_finding(split: dict, Mr: dict, Mm: dict) -> dict:
+def static_split_finding(split: dict, Mr: dict, Mm: dict, reduced: str = "paper") -> dict:
     """Both models' mean in-plane tip deflection beside the reduced model's static split under the
     mean loads (split: reduced_model.static_split.static_in_plane_split)."""
+    where = ("The coupled part is where one assumed shape per direction is weakest: against a beam FE its "
+             "coupled deflection under a uniform downwind load is 15 % small (docs/frames.md)" if reduced == "paper" else
+             "The coupled part is what the paper's one shape per direction truncates (15 % small against a beam FE); "
+             "the improved model's four coupled modes hold it within 3 % (docs/improved_model.md)")
     return {"name": "mean_in_plane.split", "value": split["total_m"], "unit": "m", "detail": split,
             "text": f"mean in-plane tip deflection (blade 1, toward the leading edge): reduced "
                     f"{Mr['in_plane']['mean']:+.3f} m, multibody {Mm['in_plane']['mean']:+.3f} m "
                     f"({100 * (Mr['in_plane']['mean'] / Mm['in_plane']['mean'] - 1):+.1f} %); the "
                     f"reduced model's static split under the mean loads: tangential load "
                     f"{split['tangential_m']:+.3f} m, flap-edge coupling under the thrust "
-                    f"{split['coupling_m']:+.3f} m. The coupled part is where one assumed shape per "
-                    f"direction is weakest: against a beam FE its coupled deflection under a uniform "
-                    f"downwind load is 15 % small (docs/frames.md)"}
+                    f"{split['coupling_m']:+.3f} m. {where}"}
 
 
-def response_family(label: str, runs: dict, metrics: dict, static_split=None) -> tuple[list[Check], list[dict]]:
+def response_family(label: str, runs: dict, metrics: dict, static_split=None,
+                    reduced: str = "paper") -> tuple[list[Check], list[dict]]:
     """The response checks of one case. runs: {'reduced', 'multibody'[, 'reduced_two_way',
     'multibody_two_way']: result}; metrics: their response_metrics by the same names, to which the
     correlations are added; static_split: for the uncontrolled case ('none') a callable giving the
@@ -59,7 +62,7 @@ def response_family(label: str, runs: dict, metrics: dict, static_split=None) ->
         if static_split is not None:
             split = static_split()
             metrics["_static_in_plane_split_m"] = split
-            findings.append(static_split_finding(split, Mr, Mm))
+            findings.append(static_split_finding(split, Mr, Mm, reduced))
     checks.append(relative(f"{pre}.in_plane_1p_amplitude", Mr["in_plane"]["amp_1p"], Mm["in_plane"]["amp_1p"],
                            "peak_1p", "m"))
     checks.append(relative(f"{pre}.in_plane_mode_peak", Mr["in_plane"]["mode_peak_hz"], Mm["in_plane"]["mode_peak_hz"],

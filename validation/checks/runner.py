@@ -39,14 +39,16 @@ def _runs_of_case(label: str, case, plan: ValidationPlan, mb_out: dict) -> tuple
     """The multibody runs of a case and the reduced runs started from their states at t = 0 (for a
     CCATMD with both cable models); the checks of runs that did not complete."""
     from reduced_model.variants import reduced_variant
-    red_sim = reduced_variant(plan.reduced).simulate
+    variant = reduced_variant(plan.reduced)
+    red_sim = variant.simulate
     mb = mb_out[("run", label)]
     runs = {"multibody": mb}
     if mb.failed:
         return runs, [run_failed(f"run.{label}.multibody_completes", mb.message)]
     failed = []
-    for cab in ("paper", "consistent") if label.startswith("ccatmd") else ("consistent",):
-        runs["reduced" if cab == "consistent" else "reduced_paper_cable"] = red_sim(
+    own = variant.validation_cable
+    for cab in ("paper", own) if label.startswith("ccatmd") else (own,):
+        runs["reduced" if cab == own else "reduced_paper_cable"] = red_sim(
             replace(case, cable_model=cab), q0=mb.q[:, 0], v0=mb.qd[:, 0])
     if label == plan.constant_tension_case:
         runs["multibody_constant_tension"] = mb_out[("run_constant_tension", label)]
@@ -56,14 +58,16 @@ def _runs_of_case(label: str, case, plan: ValidationPlan, mb_out: dict) -> tuple
         if mb2.failed:
             failed.append(run_failed(f"run.{label}.multibody_two_way_completes", mb2.message))
         else:
-            runs["reduced_two_way"] = red_sim(replace(case, aero="two-way"), q0=mb2.q[:, 0], v0=mb2.qd[:, 0])
+            runs["reduced_two_way"] = red_sim(replace(case, aero="two-way", cable_model=own), q0=mb2.q[:, 0],
+                                              v0=mb2.qd[:, 0])
     return runs, failed
 
 
 def _case_families(label: str, case, runs: dict, metrics: dict, plan: ValidationPlan):
     """(checks, findings, calibrations) of one case's responses, strokes and cable."""
     from reduced_model.variants import reduced_variant
-    checks, findings = response_family(label, runs, metrics, lambda: reduced_variant(plan.reduced).static_in_plane_split(case))
+    checks, findings = response_family(label, runs, metrics,
+                                       lambda: reduced_variant(plan.reduced).static_in_plane_split(case), plan.reduced)
     calibrations = []
     if case.devices.has_dampers:
         checks += stroke_checks(label, runs, metrics, case.devices.blade[0].stroke_limit_m)
@@ -165,7 +169,8 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
         f_checks, f_finding, formulation = formulation_checks(plan.rpm, freqs, mb_out, formulation_cases(plan))
         checks += f_checks
         findings.append(f_finding)
-    findings.append(frequency_gap_finding(freqs, plan.rpm, turbine.blade.damping_ratio_in, turbine.blade.phi_in.name))
+    findings.append(frequency_gap_finding(freqs, plan.rpm, turbine.blade.damping_ratio_in, turbine.blade.phi_in.name,
+                                          plan.reduced))
     mark_indicative(checks, plan)
     paper_reduced = None
     if plan.reduced != "paper":

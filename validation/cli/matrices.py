@@ -19,12 +19,13 @@ def add_parser(sub) -> None:
     options.add_turbine(p)
     options.add_json(p)
     options.add_devices(p)
+    options.add_reduced(p)
     p.add_argument("--time", type=float, default=0.0, help="time [s], 0 .. 1e6 (default 0)")
     p.set_defaults(run=run, show=show)
 
 
 def run(args) -> tuple[int, dict]:
-    from reduced_model import system_for
+    from reduced_model.variants import reduced_variant
     from turbine.case import Case
     from turbine.devices import make_devices
     tb = options.turbine_from(args)
@@ -32,12 +33,11 @@ def run(args) -> tuple[int, dict]:
     rpm = options.rotor_speed(args)
     case = Case(tb, make_devices(args.device, tb, cable_tension_n=args.tension or 100e3, rpm=rpm), rpm=rpm,
                 cable_model=options.REDUCED_CABLES[args.reduced_cable])
-    s = system_for(case)
-    M, C, K = s.mck(t)
-    out = {"device": args.device, "time_s": t, "rpm": case.rpm, "dofs": list(s.dof_names),
-           "M": M.tolist(), "C": C.tolist(), "K": K.tolist(), "forcing_N": s.forcing(t).tolist()}
+    m = reduced_variant(args.reduced).matrices(case, t)
+    out = {"device": args.device, "reduced": args.reduced, "time_s": t, "rpm": case.rpm, "dofs": m["dofs"],
+           "M": m["M"].tolist(), "C": m["C"].tolist(), "K": m["K"].tolist(), "forcing_N": m["forcing_N"].tolist()}
     if case.devices.has_cables:
-        out["K_cable"] = s.cable_stiffness().tolist()
+        out["K_cable"] = m["K_cable"].tolist()
         out["cable_model"] = options.REDUCED_CABLES[args.reduced_cable]
     return EXIT_OK, out
 

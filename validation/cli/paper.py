@@ -27,6 +27,7 @@ def add_parser(sub) -> None:
                         "the other commands' default); schedule: the turbine's steady schedule")
     options.add_shear(g)
     p.add_argument("--no-multibody", action="store_true", help="the reduced model only")
+    options.add_reduced(p)
     p.add_argument("--multibody-seeds", type=int, default=1,
                    help="seeds run on the multibody model too, 1..--seeds (default 1)")
     # the multibody columns include two-way aerodynamics, which only the geometrically exact blade has
@@ -66,7 +67,7 @@ def run(args) -> tuple[int, dict]:
     p = run_paper(tb, seeds, dur, multibody=not args.no_multibody, pitch_deg=pitch,
                   mb_options=options.multibody_options(args), verbose=not args.quiet, multibody_seeds=mb_seeds,
                   workers=workers, shear_exponent=alpha, scheduler=args.scheduler, run_store=out_dir / "runs",
-                  resume=args.resume)
+                  resume=args.resume, reduced=args.reduced)
     figs = {}
     for wind in (12, 18):
         sub = {k: v for k, v in p["runs"].items() if k.startswith(f"{wind}_")}

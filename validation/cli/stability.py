@@ -22,6 +22,7 @@ def add_parser(sub) -> None:
     options.add_damper_tuning(p)
     # a linear analysis: no stroke or force limits, and the paper's LQR weights
     options.add_control(p, limits=False)
+    options.add_reduced(p)
     g = p.add_argument_group("wind and aerodynamics")
     options.add_aero(g)
     options.add_wind(g, default=12.0,
@@ -32,7 +33,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> tuple[int, dict]:
     from reduced_model.design import design_lqr
-    from reduced_model.stability import floquet_stability
+    from reduced_model.variants import reduced_variant
     from turbine.case import Case
     from validation.runs import devices_for, for_turbine
     tb = options.turbine_from(args)
@@ -44,8 +45,8 @@ def run(args) -> tuple[int, dict]:
     if o.aero == "two-way":
         from validation.damping import steady_case
         case = replace(case, loads=steady_case(tb, o.wind_m_s, o.rpm, duration_s=1.0).loads, aero="two-way")
-    r = floquet_stability(case, include_cable=True)
-    out = {"device": o.device, "rpm": o.rpm, "cable": o.cable if o.device == "ccatmd" else None, "aero": o.aero,
+    r = reduced_variant(args.reduced).floquet_stability(case)
+    out = {"device": o.device, "reduced": args.reduced, "rpm": o.rpm, "cable": o.cable if o.device == "ccatmd" else None, "aero": o.aero,
            "wind_m_s": o.wind_m_s if o.aero == "two-way" else None,
            "stable": r["stable"], "max_floquet_multiplier": r["max_floquet_multiplier"],
            "max_floquet_exponent_real_1_s": r["max_floquet_exponent_real_1_s"],

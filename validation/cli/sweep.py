@@ -27,6 +27,7 @@ def add_parser(sub) -> None:
     p.add_argument("--seeds", type=int, default=6, help="turbulence seeds per combination, 1..1000 (default 6, IEC's)")
     p.add_argument("--model", default="reduced", choices=("reduced", "multibody", "all"),
                    help="which model runs each case: reduced (default), multibody or all")
+    options.add_reduced(p)
     g = p.add_argument_group("wind and aerodynamics")
     options.add_wind(g, default=12.0, help="mean hub wind [m/s] (default 12; or --param wind=...)")
     options.add_turbulence(g)
@@ -55,7 +56,7 @@ def run(args) -> tuple[int, dict]:
                         "dt_s": args.dt, "wind_m_s": args.wind, "ti": args.ti, "rpm": options.rotor_speed(args),
                         "cable": options.REDUCED_CABLES[args.reduced_cable], "tension_n": args.tension,
                         "shear_exponent": options.shear(args)},
-            "turbine": args.turbine, "mode_shapes": args.mode_shapes}
+            "turbine": args.turbine, "mode_shapes": args.mode_shapes, "reduced": args.reduced}
     specs = sweep_cases(params, seeds, models, base)
     stats = run_sweep(specs, out_dir, workers=n_workers, scheduler=args.scheduler, resume=args.resume, progress=True)
     df = results_table(specs, out_dir)
