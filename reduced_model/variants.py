@@ -7,8 +7,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from turbine.case import Case
 from turbine.errors import ModelInputError
 
@@ -62,21 +60,11 @@ class ReducedVariant:
         """The first blade modes of each multi-blade kind with their damping ratios: structural, plus
         the two-way aerodynamic damping at the loads' mean winds when two_way."""
         if self.name == "improved":
-            from .improved.aero import aero_tables
+            from .improved.aero import mean_wind_damping
             from .improved.modal import damped_multiblade_modes
             from .improved.model import system_for
             s = system_for(case)
-            if not two_way:
-                return damped_multiblade_modes(s)
-            from .improved.aero import aero_damping
-            tabs = aero_tables(s, case.loads.derivatives, np.asarray(case.loads.distributed["wind"]))
-            wind = np.ascontiguousarray(np.repeat(tabs[0].mean(axis=(0, 1))[None, None], 3, axis=1))
-
-            def at_mean_wind(t):
-                C = np.zeros((s.n, s.n))
-                aero_damping(wind, 0, *tabs[1:6], np.cos(s.azimuths(t)), C)
-                return C
-            return damped_multiblade_modes(s, at_mean_wind)
+            return damped_multiblade_modes(s, mean_wind_damping(s, case) if two_way else None)
         from .modal import damped_multiblade_modes
         from .model import system_for
         from .stability import two_way_damping

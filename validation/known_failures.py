@@ -132,10 +132,12 @@ KNOWN_FAILURES = {
 }
 
 # --- the improved reduced model (`--reduced improved`, docs/improved_model.md), measured 2026-12-24 -----
-_IMPROVED_STIFFENING = ("edgewise stiffening 0.92 vs 0.71 %: the improved model's blade alone stiffens 0.80 %, the "
-                        "independent beam FE's to 0.01 %, its multi-blade modes match the multibody's within 0.41 %; "
-                        "the check's group mean counts the nacelle-coupled cyclic mode as each model defines it "
-                        "(Floquet branch, fitted free decay); not separated further")
+_IMPROVED_STIFFENING = ("edgewise stiffening 0.92 vs 0.71 %: a reduced model's rotating group mean takes its Floquet "
+                        "exponents on the branches nearest its frozen-time frequencies, which pick the collective mode "
+                        "twice (1.0956 Hz) and a whirl branch at 1.1130 Hz (the paper's model likewise: 1.1024 twice, "
+                        "1.1186), not its three rotating-frame modes (1.0956 / 1.1001 / 1.1053 Hz, each within 0.41 % of "
+                        "the multibody's); their mean would stiffen 0.82 %, 0.11 points from the multibody's 0.71 %; "
+                        "the blade alone stiffens 0.80 %, the independent beam FE's")
 _LOADED_EDGE = ("one-way, the multibody's loaded beam (tip 3.9 m downwind) softens its edge mode 0.9 % (1.081 Hz loaded "
                 "against 1.091 Hz undeformed, docs/openfast.md): its turbulent in-plane peak sits at 1.080 Hz, the "
                 "improved model's, linear about the undeformed blade, at 1.100 Hz, and the 0.48 %-damped resonances "

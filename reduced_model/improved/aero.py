@@ -15,7 +15,7 @@ from turbine.aero_coupling import lookup
 
 from .system import ImprovedSystem
 
-__all__ = ["aero_tables", "no_aero", "aero_damping"]
+__all__ = ["aero_tables", "no_aero", "aero_damping", "mean_wind_damping"]
 
 
 def no_aero(n: int):
@@ -56,6 +56,19 @@ def aero_tables(s: ImprovedSystem, table, wind: np.ndarray):
     C_bar[:, qn] = 0.0
     return (wind, np.ascontiguousarray(table.values, dtype=float), float(table.wind0_m_s), float(table.dwind_m_s),
             np.ascontiguousarray(Q), idx, C_bar)
+
+
+def mean_wind_damping(s: ImprovedSystem, case):
+    """C(t) [N s/m] on the active coordinates: the two-way damping at each station's time-mean wind
+    (the same on every blade: an isotropic rotor), the nacelle coupling at the azimuths at t."""
+    tabs = aero_tables(s, case.loads.derivatives, np.asarray(case.loads.distributed["wind"]))
+    wind = np.ascontiguousarray(np.repeat(tabs[0].mean(axis=(0, 1))[None, None], 3, axis=1))
+
+    def at(t):
+        C = np.zeros((s.n, s.n))
+        aero_damping(wind, 0, *tabs[1:6], np.cos(s.azimuths(t)), C)
+        return C
+    return at
 
 
 @nb.njit(cache=True, fastmath={"contract", "reassoc", "arcp", "nsz"})

@@ -20,14 +20,8 @@ def floquet_stability(case: Case, include_cable: bool = True, steps: int = 200) 
     J0 = _cable_tangent(s) if include_cable else np.zeros((s.n, s.n))
     two_way = case.aero == "two-way"
     if two_way:
-        from .aero import aero_damping, aero_tables
-        tabs = aero_tables(s, case.loads.derivatives, np.asarray(case.loads.distributed["wind"]))
-        wind = np.ascontiguousarray(np.repeat(tabs[0].mean(axis=(0, 1))[None, None], 3, axis=1))
-
-        def extra(t):
-            C = np.zeros((s.n, s.n))
-            aero_damping(wind, 0, *tabs[1:6], np.cos(s.azimuths(t)), C)
-            return C
+        from .aero import mean_wind_damping
+        extra = mean_wind_damping(s, case)
 
     def A(t):
         M, C, K = s.mck(t)
