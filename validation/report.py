@@ -173,9 +173,9 @@ def gap_lines(v: dict) -> list:
            "| quantity | paper's model | improved | multibody | paper's gap | improved gap | target |",
            "|---|---|---|---|---|---|---|"]
     for r in rows:
-        pts = r["quantity"].endswith("[%]")
+        pts = r["quantity"].startswith("in-plane stiffening")
         gap = (lambda x: f"{x:+.2f} points") if pts else pct
-        out.append(f"| {r['quantity']} | {r['paper']:.4g} | {r['improved']:.4g} | {r['multibody']:.4g} | "
+        out.append(f"| {r['quantity']} | {r['paper']:.5g} | {r['improved']:.5g} | {r['multibody']:.5g} | "
                    f"{gap(r['paper_gap_pct'])} | {gap(r['improved_gap_pct'])} | {r['target']} |")
     return out + [""]
 

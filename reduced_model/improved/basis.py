@@ -107,7 +107,8 @@ def _mode_shapes(sec: BladeSections, n: int):
         (u, du), (w, dw) = modes[k, 0], modes[k, 1]
         own = "in" if abs(u[-1]) >= abs(w[-1]) else "out"
         scale = u[-1] if own == "in" else w[-1]      # the dominant tip component is +1
-        name = f"coupled mode {k + 1} of the sections ({f[k]:.4f} Hz, FE, {own}-plane dominated)"
+        way = "in-plane" if own == "in" else "out-of-plane"
+        name = f"coupled mode {k + 1} of the sections ({f[k]:.4f} Hz, FE, {way} dominated)"
         shapes_in.append(HermiteModeShape(tuple(nodes), tuple(u / scale), tuple(du / scale), sec.length_m, name))
         shapes_out.append(HermiteModeShape(tuple(nodes), tuple(w / scale), tuple(dw / scale), sec.length_m, name))
         dominant.append(own)
@@ -126,7 +127,8 @@ def _shear_basis(sec: BladeSections, damping_ratio_in: float, damping_ratio_out:
         own = "in" if abs(u[0, -1]) >= abs(u[1, -1]) else "out"
         sc = u[0, -1] if own == "in" else u[1, -1]
         nodal = np.concatenate([sl[:, :1], 0.5 * (sl[:, 1:] + sl[:, :-1]), sl[:, -1:]], axis=1) / sc
-        name = f"coupled mode {k + 1} of the sections ({fe.frequencies_hz[k]:.4f} Hz, FE with shear, {own}-plane dominated)"
+        way = "in-plane" if own == "in" else "out-of-plane"
+        name = f"coupled mode {k + 1} of the sections ({fe.frequencies_hz[k]:.4f} Hz, FE with shear, {way} dominated)"
         shapes_in.append(HermiteModeShape(tuple(x), tuple(u[0] / sc), tuple(nodal[0]), sec.length_m, name))
         shapes_out.append(HermiteModeShape(tuple(x), tuple(u[1] / sc), tuple(nodal[1]), sec.length_m, name))
         dominant.append(own)

@@ -80,7 +80,8 @@ def gap_rows(v: dict) -> list[dict]:
     if dmp and "decay" in p:
         a, b, c = p["decay"]["edge"]["damping_ratio"], dmp["reduced"]["edge"]["damping_ratio"], \
             dmp["multibody"]["edge"]["damping_ratio"]
-        rows.append(dict(quantity="two-way collective edge damping, loaded, free decay [-]", paper=a, improved=b,
-                         multibody=c, paper_gap_pct=_pct(a, c), improved_gap_pct=_pct(b, c),
-                         target="10 % of OpenFAST's (docs/improved_model.md)"))
+        rows.append(dict(quantity="two-way collective edge damping, loaded, free decay [%]", paper=100 * a,
+                         improved=100 * b, multibody=100 * c, paper_gap_pct=_pct(a, c), improved_gap_pct=_pct(b, c),
+                         target="10 % of OpenFAST-BeamDyn's at pitch 0 (docs/improved_model.md); the multibody's "
+                                "loaded beam is not"))
     return rows

@@ -79,6 +79,14 @@ def _case_families(label: str, case, runs: dict, metrics: dict, plan: Validation
     return checks, findings, calibrations
 
 
+def _reduced_blade(turbine, reduced: str) -> dict:
+    """Where the reduced model's blade comes from: its sections and its shapes."""
+    if reduced == "paper":
+        return turbine.blade_description()
+    from reduced_model.improved.system import basis_of
+    return {"sections": turbine.sections.source, "mode_shapes": [s.name for s in basis_of(turbine).shapes_in]}
+
+
 def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool = True, workers: int = 1,
                    scheduler: str | None = None, run_store: Path | None = None, resume: bool = False) -> dict:
     """Run both models on the plan's cases and evaluate every check. Returns a dict with
@@ -180,7 +188,7 @@ def run_validation(turbine, plan: ValidationPlan, mb_options=None, verbose: bool
     return dict(checks=checks, paper_reduced=paper_reduced, findings=findings, calibrations=calibrations, detuning=detuning, frequencies=freqs,
                 campbell=campbell, metrics=metrics, damping=damping, formulation=formulation,
                 multibody_sections=freqs["multibody"]["parked"].get("sections"),
-                reduced_blade=turbine.blade_description(), runs=runs, loads=loads, openfast_runs=of_runs,
+                reduced_blade=_reduced_blade(turbine, plan.reduced), runs=runs, loads=loads, openfast_runs=of_runs,
                 openfast_metrics=of_metrics,
                 passed=all(c.passed or c.indicative for c in checks), wall_s=time.perf_counter() - t_start,
                 plan=asdict(plan), n_elements=mbo.n_elements, workers=max(workers, 1))
