@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from .openfast import openfast_checks, tmd_ratio_checks
+from .openfast import openfast_checks, openfast_metrics, tmd_ratio_checks
 from .tolerances import run_failed
 
 __all__ = ["openfast_jobs", "openfast_section"]
@@ -63,6 +63,8 @@ def openfast_section(turbine, plan, built: dict, mb_out: dict) -> tuple[list, di
     for name, (case, _) in built.items():
         label = f"openfast_{name}"
         r = {"reduced": red_sim(case), "multibody": mb_out[("openfast_multibody", name)]}
+        if plan.reduced != "paper":      # the paper's model beside the improved one (a column, not checked)
+            r["reduced_paper"] = reduced_variant("paper").simulate(case)
         if plan.openfast_executable:
             r["openfast"] = mb_out[("openfast", name)]
         else:
@@ -76,6 +78,10 @@ def openfast_section(turbine, plan, built: dict, mb_out: dict) -> tuple[list, di
         windowed = {m: (_window(x, t0) if not x.failed else x) for m, x in r.items()}
         c, metrics[label] = openfast_checks(name, windowed, case.rpm, case.azimuth0_rad,
                                             turbulent=case.meta.get("ti", 0.0) > 0)
+        if "reduced_paper" in windowed and not windowed["reduced_paper"].failed:
+            m = openfast_metrics(windowed["reduced_paper"], case.rpm, case.azimuth0_rad)
+            m.pop("_vibration_in_plane", None)
+            metrics[label]["reduced_paper"] = m
         checks += c
     checks += tmd_ratio_checks(metrics, {f"openfast_{n}": f"openfast_{n.replace('_tmd', '_none')}"
                                          for n in built if n.endswith("_tmd") and "turbulent" in n})
