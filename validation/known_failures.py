@@ -68,9 +68,6 @@ KNOWN_FAILURES = {
             "assumed shape's stiffening (finding frequency_gap_vs_bandwidth), seen by an outside beam",
         "frequency.models_agree.rotating.blade_in_plane.collective": _RITZ + " (collective: 1.04 %)",
         "frequency.models_agree.rotating.blade_in_plane.forward_whirl": _RITZ + " (forward whirl: 1.02 %)",
-        "frequency.stiffening_0_to_12.1rpm.blade_in_plane":
-            "edgewise stiffening 0.88 vs 0.71 %: the assumed shape's centrifugal and rotational-softening integrals "
-            "differ from the beam's (reduced model Southwell form, docs/derivation.md)",
         "response.none.in_plane_correlation": _DRIFT,
         "response.none.in_plane_mean":
             "the reduced model's one shape per direction truncates the coupled static deflection: 15 % small against "
@@ -118,9 +115,6 @@ KNOWN_FAILURES = {
     "quick": {
         "frequency.models_agree.rotating.blade_in_plane.collective": _RITZ + " (collective: 1.04 %)",
         "frequency.models_agree.rotating.blade_in_plane.forward_whirl": _RITZ + " (forward whirl: 1.02 %)",
-        "frequency.stiffening_0_to_12.1rpm.blade_in_plane":
-            "edgewise stiffening 0.88 vs 0.71 %: the assumed shape's centrifugal and rotational-softening integrals "
-            "differ from the beam's",
         "damping.two_way.multibody.edge": _EDGE_DAMPING,
         "frequency.ffrf_vs_ge.parked.blade_out_of_plane": _FFRF_FLAP,
     },
@@ -132,12 +126,6 @@ KNOWN_FAILURES = {
 }
 
 # --- the improved reduced model (`--reduced improved`, docs/improved_model.md), measured 2026-12-24 -----
-_IMPROVED_STIFFENING = ("edgewise stiffening 0.92 vs 0.71 %: a reduced model's rotating group mean takes its Floquet "
-                        "exponents on the branches nearest its frozen-time frequencies, which pick the collective mode "
-                        "twice (1.0956 Hz) and a whirl branch at 1.1130 Hz (the paper's model likewise: 1.1024 twice, "
-                        "1.1186), not its three rotating-frame modes (1.0956 / 1.1001 / 1.1053 Hz, each within 0.41 % of "
-                        "the multibody's); their mean would stiffen 0.82 %, 0.11 points from the multibody's 0.71 %; "
-                        "the blade alone stiffens 0.80 %, the independent beam FE's")
 _LOADED_EDGE = ("one-way, the multibody's loaded beam (tip 3.9 m downwind) softens its edge mode 0.9 % (1.081 Hz loaded "
                 "against 1.091 Hz undeformed, docs/openfast.md): its turbulent in-plane peak sits at 1.080 Hz, the "
                 "improved model's, linear about the undeformed blade, at 1.100 Hz, and the 0.48 %-damped resonances "
@@ -151,7 +139,6 @@ _IMPROVED_OPENFAST_PEAK = ("the improved model's in-plane vibration in this Open
                            "against 1.102 Hz): the peak is not set by the edge mode; unresolved")
 
 KNOWN_FAILURES["full-improved"] = {
-    "frequency.stiffening_0_to_12.1rpm.blade_in_plane": _IMPROVED_STIFFENING,
     "response.none.in_plane_correlation": _LOADED_EDGE,
     "response.none.in_plane_mode_peak": _LOADED_EDGE,
     "response.tmd.in_plane_mode_peak": KNOWN_FAILURES["full"]["response.tmd.in_plane_mode_peak"],
@@ -172,7 +159,6 @@ KNOWN_FAILURES["full-improved"] = {
 }
 
 KNOWN_FAILURES["quick-improved"] = {
-    "frequency.stiffening_0_to_12.1rpm.blade_in_plane": _IMPROVED_STIFFENING,
     "damping.two_way.multibody.edge": _EDGE_DAMPING,
     "frequency.ffrf_vs_ge.parked.blade_out_of_plane": _FFRF_FLAP,
 }
@@ -184,4 +170,4 @@ KNOWN_FAILURES["iea15mw-quick-improved"] = {
 KNOWN_CHECK_COUNTS = {"full": 213}
 """How many checks the full plan (600 s, seed 1, NREL 5 MW) evaluates: 113 between our models and
 against the paper and closed forms, 100 against OpenFAST; with KNOWN_FAILURES["full"] the
-verdict's "165 of 213 checks pass"; the slow full-validation test pins both."""
+verdict's "166 of 213 checks pass"; the slow full-validation test pins both."""

@@ -3,12 +3,15 @@ the paper's Table 1 and against each other (rotating: each multi-blade mode agai
 the centrifugal stiffening, the Campbell table, and what the rotating in-plane gap means."""
 from __future__ import annotations
 
+import numpy as np
+
 from turbine.constants import NREL_BLADE_DAMPING_RATIO, PAPER_BLADE_IN_PLANE_HZ, PAPER_BLADE_OUT_OF_PLANE_HZ
 
 from .tolerances import Check, relative, relative_with_floor
 
 __all__ = ["FREQUENCY_KEYS", "reduced_frequencies", "reduced_multiblade", "frequency_table", "frequency_checks",
-           "campbell_table", "frequency_gap_finding", "not_the_papers_finding", "deck_mode_shapes_finding"]
+           "campbell_table", "frequency_gap_finding", "not_the_papers_finding", "deck_mode_shapes_finding",
+           "stiffening_percent"]
 
 FREQUENCY_KEYS = ("blade_in_plane_hz", "blade_out_of_plane_hz", "tower_side_side_hz", "tower_fore_aft_hz")
 
@@ -81,11 +84,26 @@ def frequency_checks(freqs: dict, mbc: dict, rpm: float, tower_targets_hz: dict,
             checks.append(relative(f"frequency.models_agree.{state}.{k[:-3]}", freqs["reduced"][state][k],
                                    freqs["multibody"][state][k], tk, "Hz", "reduced (value) vs multibody (reference)"))
     for k in ("blade_in_plane_hz", "blade_out_of_plane_hz"):
-        ch = {m: 100 * (freqs[m]["rotating"][k] / freqs[m]["parked"][k] - 1) for m in freqs}
+        ch = stiffening_percent(freqs, mbc, k)
         checks.append(relative_with_floor(f"frequency.stiffening_0_to_{rpm:g}rpm.{k[:-3]}", ch["reduced"],
                                           ch["multibody"], "stiffening_relative", 0.1, "%",
-                                          "reduced (value) vs multibody (reference)"))
+                                          "reduced (value) vs multibody (reference); rotating: the mean of the "
+                                          "collective and the two whirls (rotating frame), parked: of the first "
+                                          "three modes"))
     return checks, calibrations
+
+
+def stiffening_percent(freqs: dict, mbc: dict, key: str) -> dict:
+    """{model: 100 (f_rotating / f_parked - 1)} of the blade direction `key`: rotating, the mean of
+    the three multi-blade modes' rotating-frame frequencies (like with like: a reduced model's
+    Floquet group mean can take the collective's branch twice); parked, the three first modes'."""
+    d = "in" if key == "blade_in_plane_hz" else "out"
+    out = {}
+    for m in freqs:
+        rot = float(np.mean([mbc[m][d][mode]["rotating_hz"] for mode in ("collective", "backward_whirl",
+                                                                         "forward_whirl")]))
+        out[m] = 100 * (rot / freqs[m]["parked"][key] - 1)
+    return out
 
 
 def campbell_table(turbine, plan, mb_out: dict) -> dict:

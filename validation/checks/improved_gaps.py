@@ -57,11 +57,13 @@ def gap_rows(v: dict) -> list[dict]:
                 continue
             rows.append(dict(quantity=f"{what} {mode.replace('_', ' ')} at {rpm:g} rpm [Hz]", paper=a, improved=b,
                              multibody=c, paper_gap_pct=_pct(a, c), improved_gap_pct=_pct(b, c), target="0.5 %"))
+    from .frequencies import stiffening_percent
     f = v["frequencies"]
-    st = {m: 100 * (x["rotating"]["blade_in_plane_hz"] / x["parked"]["blade_in_plane_hz"] - 1)
-          for m, x in (("paper", p), ("improved", f["reduced"]), ("multibody", f["multibody"]))}
+    st = stiffening_percent({"paper": p, "improved": f["reduced"], "multibody": f["multibody"]},
+                            {"paper": p["multiblade"], "improved": mbc_i, "multibody": mbc_m}, "blade_in_plane_hz")
     rows.append(dict(quantity=f"in-plane stiffening 0 to {rpm:g} rpm [%]", **st, paper_gap_pct=st["paper"] - st["multibody"],
-                     improved_gap_pct=st["improved"] - st["multibody"], target="0.1 points"))
+                     improved_gap_pct=st["improved"] - st["multibody"],
+                     target="20 % of the multibody's"))
     none = v["metrics"].get("none")
     if none and "none" in p:
         for key, label, target in (("in_plane_mean", "mean in-plane tip [m]", "3 %"),
