@@ -19,7 +19,7 @@ VALIDATION_CABLES = {"paper": "consistent", "improved": "consistent_compressed_t
 """The cable model each variant is validated with: the paper's model with the consistent cable
 (a geometric spring between damper and tip, docs/model.md §5), the improved one with the complete
 second-order cable (also the outer blade's compression and the damper's guide turning with the
-blade: without them its CCATMD flap std is 11 % under the multibody's, with them within 1 %)."""
+blade: without them its CCATMD flap std is 11 % under the multibody's, with them within 0.2 %)."""
 
 
 @dataclass(frozen=True)

@@ -230,3 +230,25 @@ def test_unknown_reduced_model_is_refused():
     from turbine.errors import ModelInputError
     with pytest.raises(ModelInputError, match="--reduced"):
         reduced_variant("exact")
+
+
+@pytest.mark.parametrize("cable", ["paper", "consistent", "consistent_compressed", "consistent_compressed_tilt"])
+def test_cable_tangent_is_the_derivative_of_its_forces(nrel, cable):
+    """Each cable model's Jacobian (integrator.cable_forces) against central differences of its own
+    forces, at a displaced state: the tangent the step matrix and the stability analysis use."""
+    from reduced_model.improved.integrator import cable_forces
+    from reduced_model.improved.model import _cable_arrays
+    case = Case(nrel, make_devices("ccatmd", nrel, cable_tension_n=200e3), rpm=12.1, cable_model=cable)
+    s = improved_system(nrel, case.devices, 12.1, cable_model=cable)
+    cab = _cable_arrays(s)
+    rng = np.random.default_rng(7)
+    q = rng.normal(0.0, 0.3, s.n)
+
+    def forces(x):
+        f, J = np.zeros(s.n), np.zeros((s.n, s.n))
+        cable_forces(x, *cab, f, J)
+        return f, J
+    _, J = forces(q)
+    h = 1e-6
+    fd = np.column_stack([(forces(q + h * e)[0] - forces(q - h * e)[0]) / (2 * h) for e in np.eye(s.n)])
+    assert np.max(np.abs(J - fd)) <= 1e-6 * np.max(np.abs(fd))

@@ -10,7 +10,7 @@ lives inside each mode instead of between two coordinates.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -25,9 +25,6 @@ __all__ = ["CoupledBasis", "coupled_basis", "DEFAULT_N_MODES"]
 DEFAULT_N_MODES = 4
 """The first four coupled modes: the smallest basis that holds the static in-plane tip within 3 %
 under both test loads on both turbines (scripts/ritz_basis_study.py, docs/improved_model.md)."""
-
-
-_WEIGHTS: dict = {}
 
 
 @dataclass(frozen=True)
@@ -61,20 +58,21 @@ class CoupledBasis:
     first_moment_axis: float
     length_m: float
     hub_radius_m: float
+    _cache: dict = field(default_factory=dict, compare=False, repr=False)   # values at points, load weights
 
-    def _memo(self, what: str, x: float, make):
-        key = (id(self), what, float(x))          # a basis is built once per turbine (system.basis_of)
-        if key not in _WEIGHTS:
-            _WEIGHTS[key] = make()
-        return _WEIGHTS[key]
+    def _memo(self, what: str, x, make):
+        key = (what, x)
+        if key not in self._cache:
+            self._cache[key] = make()
+        return self._cache[key]
 
     def values(self, x: float) -> tuple[np.ndarray, np.ndarray]:
         """(a(x), b(x)) [-] of every mode at x [m]."""
-        return self._memo("values", x, lambda: (np.array([float(s(x)) for s in self.shapes_in]),
+        return self._memo("values", float(x), lambda: (np.array([float(s(x)) for s in self.shapes_in]),
                                                 np.array([float(s(x)) for s in self.shapes_out])))
 
     def in_plane_slopes(self, x: float) -> np.ndarray:
-        return self._memo("slopes", x, lambda: np.array([float(s.slope(x)) for s in self.shapes_in]))
+        return self._memo("slopes", float(x), lambda: np.array([float(s.slope(x)) for s in self.shapes_in]))
 
     def outer_slope_matrix(self, x0: float) -> np.ndarray:
         """int_{x0}^{L} (a' a'^T + b' b'^T) dx [1/m] (the outer blade's shortening, docs/model.md §5)."""
@@ -83,7 +81,7 @@ class CoupledBasis:
             da = np.array([s.slope(x) for s in self.shapes_in])
             db = np.array([s.slope(x) for s in self.shapes_out])
             return np.trapezoid(da[:, None] * da[None] + db[:, None] * db[None], x, axis=-1)
-        return self._memo("outer", x0, make)
+        return self._memo("outer", float(x0), make)
 
     def inner_slope_matrix(self, x0: float) -> np.ndarray:
         """int_0^{x0} (a' a'^T + b' b'^T) dx [1/m]: where a point mass at x0 tensions the blade."""
@@ -93,11 +91,9 @@ class CoupledBasis:
         """(W_in, W_out) (n_station, n): sum_s W[s, k] p_s = int p(x) a_k(x) dx for loads p linear
         between the stations (as the paper's model's, turbine/loads.py)."""
         from turbine.bem import _span_weights
-        key = (id(self), np.asarray(span_m, dtype=float).tobytes())
-        if key not in _WEIGHTS:
-            _WEIGHTS[key] = (np.stack([_span_weights(span_m, s) for s in self.shapes_in], axis=1),
-                             np.stack([_span_weights(span_m, s) for s in self.shapes_out], axis=1))
-        return _WEIGHTS[key]
+        return self._memo("weights", np.asarray(span_m, dtype=float).tobytes(), lambda: (
+            np.stack([_span_weights(span_m, s) for s in self.shapes_in], axis=1),
+            np.stack([_span_weights(span_m, s) for s in self.shapes_out], axis=1)))
 
 
 def _mode_shapes(sec: BladeSections, n: int):

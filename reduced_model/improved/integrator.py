@@ -80,10 +80,11 @@ def cable_forces(q, model, tension, length, tip, dy, dz, outer, slope0, d0, f, J
         f[di] -= -sy + tilt * s0q
         if not add_jacobian:
             continue
+        out = model >= 3              # the out-of-plane offset is the compressed models' only
         for k in range(nb_):
-            gyk, gzk = dy[i, k], dz[i, k]
+            gyk, gzk = dy[i, k], (dz[i, k] if out else 0.0)
             for m in range(nb_):
-                gym, gzm = dy[i, m], dz[i, m]
+                gym, gzm = dy[i, m], (dz[i, m] if out else 0.0)
                 h = hyy * gyk * gym + hyz * (gyk * gzm + gzk * gym) + hzz * gzk * gzm
                 if model >= 3:
                     h -= T * outer[i, k, m]
@@ -411,7 +412,8 @@ def step_tables(s, h: float, Gq: np.ndarray, Gv: np.ndarray, J0: np.ndarray, Cba
     worst = 0.0
     for t in np.arange(36) * T / 36:
         M, C, K = s.mck(t)
-        worst = max(worst, np.linalg.norm(np.linalg.inv(c1 * M + c2 * (C + Cbar) + K + s.B @ (Gq + c2 * Gv) - J0
+        # S~(t) = the exact iteration matrix less the lagged part (which holds the cables' J0 too)
+        worst = max(worst, np.linalg.norm(np.linalg.inv(c1 * M + c2 * (C + Cbar) + K + s.B @ (Gq + c2 * Gv)
                                                         - _lagged_matrix(coo_g, s, t)), np.inf))
     mc = np.array(coo_mc, dtype=float).reshape(-1, 6)
     lag = np.array(coo_g, dtype=float).reshape(-1, 4)

@@ -34,7 +34,7 @@ _BASES: dict = {}
 
 def basis_of(turbine, n_modes: int = DEFAULT_N_MODES) -> CoupledBasis:
     """The turbine's coupled basis (computed once per turbine and size)."""
-    key = (id(turbine.sections), n_modes)
+    key = (id(turbine.sections), n_modes, turbine.blade.damping_ratio_in, turbine.blade.damping_ratio_out)
     if key not in _BASES:
         b = turbine.blade
         _BASES[key] = (turbine.sections, coupled_basis(turbine.sections, b.damping_ratio_in, b.damping_ratio_out,

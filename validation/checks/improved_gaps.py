@@ -59,6 +59,8 @@ def gap_rows(v: dict) -> list[dict]:
                              multibody=c, paper_gap_pct=_pct(a, c), improved_gap_pct=_pct(b, c), target="0.5 %"))
     from .frequencies import stiffening_percent
     f = v["frequencies"]
+    if mbc_i is None or mbc_m is None:      # the run's speed is not one of the Campbell speeds
+        return rows
     st = stiffening_percent({"paper": p, "improved": f["reduced"], "multibody": f["multibody"]},
                             {"paper": p["multiblade"], "improved": mbc_i, "multibody": mbc_m}, "blade_in_plane_hz")
     rows.append(dict(quantity=f"in-plane stiffening 0 to {rpm:g} rpm [%]", **st, paper_gap_pct=st["paper"] - st["multibody"],
