@@ -15,7 +15,6 @@ from __future__ import annotations
 import math
 
 import numba as nb
-import numpy as np
 
 __all__ = ["N_PARAM", "assemble", "fill", "forcing", "cable_forces", "cable_energy", "CABLE_NONE",
            "CABLE_PAPER", "CABLE_CONSISTENT", "CABLE_CONSISTENT_COMPRESSED", "CABLE_CONSISTENT_COMPRESSED_TILT"]

@@ -22,7 +22,7 @@ from scipy.linalg import expm
 from .mbc import mbc_state_matrix
 from .statespace import ReducedSystem
 
-__all__ = ["MODE_GROUPS", "Mode", "frozen_modes", "monodromy", "floquet_multipliers",
+__all__ = ["MODE_GROUPS", "Mode", "frozen_modes", "monodromy", "floquet_multipliers", "floquet_branch",
            "natural_frequencies", "multiblade_frequencies", "damped_multiblade_modes", "MBC_MODES"]
 
 MODE_GROUPS = {
@@ -87,6 +87,13 @@ def monodromy(A_of_t, period_s: float, n_state: int, steps: int = 200) -> np.nda
     return Phi
 
 
+def floquet_branch(base: np.ndarray, target: float, period_s: float) -> float:
+    """The Floquet frequency nearest `target` [Hz]: the exponents' frequencies `base` are defined
+    modulo 1/period_s, so each is moved by whole multiples of it first."""
+    cands = base + np.round((target - base) * period_s) / period_s
+    return float(cands[np.argmin(np.abs(cands - target))])
+
+
 def floquet_multipliers(system: ReducedSystem, damped: bool = True, steps: int = 200,
                         extra_stiffness: np.ndarray | None = None) -> np.ndarray:
     s = system if damped else system.gyroscopic_only()
@@ -138,10 +145,7 @@ def natural_frequencies(system: ReducedSystem, n_azimuth: int = 24) -> dict:
     for g in _COUNT:
         frozen = np.mean([f[g] for f in per_t], axis=0)
         out["frozen_hz"][g] = [float(x) for x in frozen]
-        floq = []
-        for target in frozen:
-            cands = base + np.round((target - base) * T) / T
-            floq.append(float(cands[np.argmin(np.abs(cands - target))]))
+        floq = [floquet_branch(base, target, T) for target in frozen]
         out[f"{g}_hz"] = float(np.mean(floq))
         out[f"{g}_all_hz"] = floq
     out["max_floquet_multiplier"] = float(np.max(np.abs(mu)))
@@ -241,8 +245,7 @@ def multiblade_frequencies(system: ReducedSystem, n_azimuth: int = 24) -> dict:
             f_fixed, f_rot = min(lst, key=lambda x: x[1])[:2]      # the first blade mode of that kind
             f_exact = f_rot
             if base is not None:
-                c = base + np.round((f_rot - base) * T) / T
-                f_exact = float(c[np.argmin(np.abs(c - f_rot))])
+                f_exact = floquet_branch(base, f_rot, T)
             shift = {"collective": 0.0, "backward_whirl": -f1p, "forward_whirl": f1p}[m]
             out[d][m] = {"fixed_hz": float(abs(f_exact + shift)), "rotating_hz": float(f_exact),
                          "mbc_average_rotating_hz": float(f_rot)}

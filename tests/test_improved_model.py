@@ -12,7 +12,7 @@ from reduced_model.improved.model import integrate, simulate, static_equilibrium
 from reduced_model.improved.system import improved_system
 from turbine import load_turbine
 from turbine.case import Case, GeneralizedLoads
-from turbine.constants import RPM_TO_RAD_S
+from turbine.constants import GRAVITY_M_S2, RPM_TO_RAD_S
 from turbine.devices import make_devices
 
 
@@ -52,7 +52,7 @@ def test_matrices_equal_their_symbolic_derivation(nrel, rpm, t):
     bs = s.basis
     d = derive(n)
     sy = d["symbols"]
-    vals = {sy["Omega"]: rpm * RPM_TO_RAD_S, sy["g"]: 9.80665, sy["psi0"]: 0.0, sy["Mn"]: nrel.nacelle.mass_kg,
+    vals = {sy["Omega"]: rpm * RPM_TO_RAD_S, sy["g"]: GRAVITY_M_S2, sy["psi0"]: 0.0, sy["Mn"]: nrel.nacelle.mass_kg,
             sy["kns"]: nrel.nacelle.k_side_side_n_m, sy["knf"]: nrel.nacelle.k_fore_aft_n_m,
             sy["cns"]: nrel.nacelle.c_side_side_n_s_m, sy["cnf"]: nrel.nacelle.c_fore_aft_n_s_m,
             sy["mnd"]: dev.nacelle.mass_kg, sy["knd"]: dev.nacelle.stiffness_n_m, sy["cnd"]: dev.nacelle.damping_n_s_m}
@@ -252,3 +252,57 @@ def test_cable_tangent_is_the_derivative_of_its_forces(nrel, cable):
     h = 1e-6
     fd = np.column_stack([(forces(q + h * e)[0] - forces(q - h * e)[0]) / (2 * h) for e in np.eye(s.n)])
     assert np.max(np.abs(J - fd)) <= 1e-6 * np.max(np.abs(fd))
+
+
+def test_a_hanging_blade_is_stiffened_by_its_weight_as_the_beam_fe_says(nrel):
+    """Parked, blade 1 pointing down, gravity on: its weight tensions it (Eq. 5, -g cos Psi). The
+    independent beam FE carries the same axial force as a centrifugal one, Omega^2 (R + x) = g with
+    R -> infinity; first flap and edge frequencies within 0.01 % (the weight raises them 1.0 / 0.3 %)."""
+    R = 1e9
+    ref, kinds = blade_frequencies(*_deck_fe_args(nrel), omega=np.sqrt(GRAVITY_M_S2 / R), hub_radius=R)
+    s = improved_system(nrel, make_devices("none", nrel), 0.0, gravity=True, azimuth0_rad=np.pi)
+    M, _, K = s.mck(0.0)
+    b = np.arange(s.basis.n_modes)
+    f = np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(M[np.ix_(b, b)], K[np.ix_(b, b)])).real)) / (2 * np.pi)
+    assert f[0] == pytest.approx(ref[kinds.index("out")], rel=1e-4)
+    assert f[1] == pytest.approx(ref[kinds.index("in")], rel=1e-4)
+
+
+@pytest.mark.parametrize("rpm", [0.0, 12.1])
+def test_a_damper_riding_on_the_blade_as_the_beam_fe_says(nrel, rpm):
+    """The blade with its damper's mass at 75 % span, the damper held (nacelle held, no gravity): the
+    first flap frequency as the beam FE carrying that point mass, rotating with its centrifugal
+    pull tensioning the blade inboard (the term the paper's model lacks: 0.7 % of the frequency),
+    within 0.05 %."""
+    from beam_fe import blade_frequencies_with_point_mass
+    dev = make_devices("tmd", nrel)
+    bd = dev.blade[0]
+    ref = blade_frequencies_with_point_mass(*_deck_fe_args(nrel), bd.mass_kg, bd.location_m,
+                                            omega=rpm * RPM_TO_RAD_S, hub_radius=nrel.deck.hub_radius_m)
+    s = improved_system(nrel, dev, rpm, gravity=False)
+    M, _, K = s.mck(0.0)
+    b = np.arange(s.basis.n_modes)
+    f = np.sort(np.sqrt(np.linalg.eigvals(np.linalg.solve(M[np.ix_(b, b)], K[np.ix_(b, b)])).real)) / (2 * np.pi)
+    assert f[0] == pytest.approx(ref, rel=5e-4)
+
+
+def test_shear_lowers_the_edge_mode_as_beamdyn_says(nrel):
+    """The NREL 5 MW's BeamDyn blade, 12.1 rpm: the deck's shear stiffnesses against ten times
+    them lower the collective edge mode by the share OpenFAST-BeamDyn's own free decays show
+    (1.0877 against 1.1146 Hz, openfast_model/reference_data/edge_decays.json), within 0.3 points."""
+    import dataclasses
+    from openfast_model.edge_decays import load_edge_decays
+    from reduced_model.improved.modal import multiblade_frequencies
+    from turbine.definition import packaged_turbines
+    bd = next((packaged_turbines()["nrel5mw"] / "beamdyn").glob("*_BeamDyn.dat"))
+    tb = load_turbine(beamdyn=str(bd))
+    f = {}
+    for scale in (1.0, 10.0):
+        sec = dataclasses.replace(tb.sections, ga_edge=tb.sections.ga_edge * scale, ga_flap=tb.sections.ga_flap * scale)
+        t = dataclasses.replace(tb, sections=sec)
+        f[scale] = multiblade_frequencies(improved_system(t, make_devices("none", t), 12.1, gravity=False))[
+            "in"]["collective"]["rotating_hz"]
+    runs = {(r["step_deg"], r["shear_scale"]): r["frequency_hz"] for r in load_edge_decays()["runs"]
+            if r["blade"] == "beamdyn"}
+    ours, beamdyn = f[1.0] / f[10.0] - 1, runs[(0.5, 1.0)] / runs[(0.5, 10.0)] - 1
+    assert abs(ours - beamdyn) < 0.003 and beamdyn < -0.02

@@ -40,7 +40,11 @@ class GeneralizedLoads:
         """The station winds (n_t, 3, n_station) [m/s] linearly interpolated onto the times t [s]."""
         if self.distributed is None or "wind" not in self.distributed:
             raise ModelInputError("aero = 'two-way' needs loads that carry the station winds (turbine.loads.make_loads)")
-        w = np.asarray(self.distributed["wind"], dtype=float)
+        return self.distributed_on_grid("wind", t)
+
+    def distributed_on_grid(self, key: str, t: np.ndarray) -> np.ndarray:
+        """distributed[key] (n_t, 3, n_station) linearly interpolated onto the times t [s]."""
+        w = np.asarray(self.distributed[key], dtype=float)
         tl = self.time_s
         if w.shape[0] == t.size and tl.size == t.size and np.allclose(tl, t):
             return np.ascontiguousarray(w)

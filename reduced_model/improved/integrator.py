@@ -14,13 +14,12 @@ import numba as nb
 import numpy as np
 
 from .aero import aero_damping
+from ..matrices import _COS3, _SIN3
 from ..integrator import _FAST, STATUS_DIVERGED, STATUS_NEWTON, STATUS_NONFINITE, _lu, _lu_solve
 
 __all__ = ["newmark_improved", "cable_forces", "step_tables"]
 
 _MAX_NEWTON = 30
-_COS3 = (1.0, math.cos(2 * math.pi / 3), math.cos(4 * math.pi / 3))
-_SIN3 = (0.0, math.sin(2 * math.pi / 3), math.sin(4 * math.pi / 3))
 _TOL = 1e-10
 
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from turbine.multiblade import mbc_state_matrix, state_transform
 
-from ..modal import MBC_MODES, monodromy
+from ..modal import MBC_MODES, floquet_branch, monodromy
 from .system import ImprovedSystem
 
 __all__ = ["natural_frequencies", "multiblade_frequencies", "damped_multiblade_modes"]
@@ -74,8 +74,7 @@ def natural_frequencies(s: ImprovedSystem, n_azimuth: int = 24) -> dict:
     for gname in _COUNT:
         frozen = np.mean([f[gname] for f in per_t], axis=0)
         out["frozen_hz"][gname] = [float(x) for x in frozen]
-        floq = [float(c[np.argmin(np.abs(c - f))]) for f in frozen
-                for c in [base + np.round((f - base) * T) / T]]
+        floq = [floquet_branch(base, f, T) for f in frozen]
         out[f"{gname}_hz"], out[f"{gname}_all_hz"] = float(np.mean(floq)), floq
     out["max_floquet_multiplier"] = float(np.max(np.abs(mu)))
     return out

@@ -25,16 +25,6 @@ def system_for(case: Case, n_modes: int = DEFAULT_N_MODES) -> ImprovedSystem:
                            case.azimuth0_rad, case.cable_model, n_modes)
 
 
-def _distributed_on_grid(loads, key: str, t: np.ndarray) -> np.ndarray:
-    w = np.asarray(loads.distributed[key], dtype=float)
-    tl = np.asarray(loads.time_s, dtype=float)
-    if w.shape[0] == t.size and np.allclose(tl, t):
-        return w
-    idx = np.clip(np.searchsorted(tl, t), 1, tl.size - 1)
-    a = ((t - tl[idx - 1]) / (tl[idx] - tl[idx - 1]))[:, None, None]
-    return (1 - a) * w[idx - 1] + a * w[idx]
-
-
 def generalized_forces(case: Case, s: ImprovedSystem, t: np.ndarray) -> np.ndarray:
     """(n_t, n) the loads on the coordinates: the blades' distributed pT, pN on each coupled mode
     (a_k in plane, b_k out of plane, as Eq. 37-43 do on the paper's shapes); the nacelle's and the
@@ -50,7 +40,7 @@ def generalized_forces(case: Case, s: ImprovedSystem, t: np.ndarray) -> np.ndarr
     if case.loads.distributed is not None and "pN" in case.loads.distributed:
         span = np.asarray(case.loads.distributed["r_m"], dtype=float)
         w_in, w_out = s.basis.station_weights(span)
-        pT, pN = _distributed_on_grid(case.loads, "pT", t), _distributed_on_grid(case.loads, "pN", t)
+        pT, pN = case.loads.distributed_on_grid("pT", t), case.loads.distributed_on_grid("pN", t)
         nb = s.basis.n_modes
         ns = span.size
         blades = pT.reshape(-1, ns) @ w_in + pN.reshape(-1, ns) @ w_out        # (n_t * 3, n)
@@ -70,9 +60,9 @@ def _gains(case: Case, s: ImprovedSystem):
     if c is None:
         return np.zeros((4, s.n)), np.zeros((4, s.n))
     if c.gain_table is not None or c.estimator is not None:
-        raise ModelInputError("controller: the improved reduced model applies a constant full-state gain; "
-                              "a periodic gain table or an estimator (LQG) runs in the paper's model and the "
-                              "multibody (--reduced paper)")
+        raise ModelInputError("controller (--observer kalman, or a periodic gain table): the improved reduced model "
+                              "applies a constant full-state gain only (--observer none); the LQG loop and periodic "
+                              "gains run in the paper's model and the multibody (--reduced paper)")
     G = np.asarray(c.gain, dtype=float)
     return np.ascontiguousarray(G[:, :12] @ s.observe), np.ascontiguousarray(G[:, 12:] @ s.observe)
 
